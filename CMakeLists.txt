@@ -40,7 +40,7 @@ file(GLOB BLOCK_SOURCES CONFIGURE_DEPENDS blocks/*.c)
 add_library(simple_engine STATIC ${ENGINE_SOURCES} ${BLOCK_SOURCES})
 target_include_directories(simple_engine PUBLIC engine blocks ${SUNDIALS_INCLUDE_DIR})
 target_link_libraries(simple_engine PUBLIC PkgConfig::LIBXML2 PkgConfig::GSL Threads::Threads
-                      ${SUNDIALS_LIBRARIES} m)
+                      ${SUNDIALS_LIBRARIES} ${CMAKE_DL_LIBS} m)
 
 # The command line.
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS tools/cli/*.c)

@@ -21,4 +21,5 @@ const bk_block bk_abs = {
     .flags = 0,
     .eval = abs_eval,
     .synopsis = "ABS(x): absolute value of x",
+    .native = "fabs",
 };

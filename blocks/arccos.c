@@ -21,4 +21,5 @@ const bk_block bk_arccos = {
     .flags = 0,
     .eval = arccos_eval,
     .synopsis = "ARCCOS(x): inverse cosine of x, in radians in [0, PI] (NaN outside [-1, 1])",
+    .native = "acos",
 };

@@ -21,4 +21,5 @@ const bk_block bk_arcsin = {
     .flags = 0,
     .eval = arcsin_eval,
     .synopsis = "ARCSIN(x): inverse sine of x, in radians in [-PI/2, PI/2] (NaN outside [-1, 1])",
+    .native = "asin",
 };

@@ -21,4 +21,5 @@ const bk_block bk_arctan = {
     .flags = 0,
     .eval = arctan_eval,
     .synopsis = "ARCTAN(x): inverse tangent of x, in radians in (-PI/2, PI/2)",
+    .native = "atan",
 };

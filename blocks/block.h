@@ -83,6 +83,9 @@ typedef struct {
     int n_state;          /* doubles of state per call site (with eval_state) */
     bk_lower_fn lower;    /* lowering hook, or NULL when the block evaluates */
     const char *synopsis; /* one line for help and messages: "ABS(x): absolute value of x" */
+    const char *native;   /* how generated native code computes it without calling eval: the
+                             <math.h> function of one argument that eval is ("fabs"), or "time"
+                             for the evaluation's time; NULL: generated code calls eval */
 } bk_block;
 
 /* The block called `canonical_name` (see ps_canonical), or NULL. */

@@ -21,4 +21,5 @@ const bk_block bk_cos = {
     .flags = 0,
     .eval = cos_eval,
     .synopsis = "COS(x): cosine of x, x in radians",
+    .native = "cos",
 };

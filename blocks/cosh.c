@@ -21,4 +21,5 @@ const bk_block bk_cosh = {
     .flags = 0,
     .eval = cosh_eval,
     .synopsis = "COSH(x): hyperbolic cosine of x",
+    .native = "cosh",
 };

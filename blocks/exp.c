@@ -21,4 +21,5 @@ const bk_block bk_exp = {
     .flags = 0,
     .eval = exp_eval,
     .synopsis = "EXP(x): e to the power x",
+    .native = "exp",
 };

@@ -22,4 +22,5 @@ const bk_block bk_int = {
     .flags = 0,
     .eval = int_eval,
     .synopsis = "INT(x): largest integer <= x (floor: INT(-2.5) = -3)",
+    .native = "floor",
 };

@@ -18,4 +18,5 @@ const bk_block bk_integer = {
     .max_args = 1,
     .eval = integer_eval,
     .synopsis = "INTEGER(x): x truncated towards zero (Vensim; INTEGER(-2.5) = -2)",
+    .native = "trunc",
 };

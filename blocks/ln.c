@@ -21,4 +21,5 @@ const bk_block bk_ln = {
     .flags = 0,
     .eval = ln_eval,
     .synopsis = "LN(x): natural logarithm of x (-inf at 0, NaN when x < 0)",
+    .native = "log",
 };

@@ -21,4 +21,5 @@ const bk_block bk_log10 = {
     .flags = 0,
     .eval = log10_eval,
     .synopsis = "LOG10(x): base-10 logarithm of x (-inf at 0, NaN when x < 0)",
+    .native = "log10",
 };

@@ -21,4 +21,5 @@ const bk_block bk_sin = {
     .flags = 0,
     .eval = sin_eval,
     .synopsis = "SIN(x): sine of x, x in radians",
+    .native = "sin",
 };

@@ -21,4 +21,5 @@ const bk_block bk_sinh = {
     .flags = 0,
     .eval = sinh_eval,
     .synopsis = "SINH(x): hyperbolic sine of x",
+    .native = "sinh",
 };

@@ -21,4 +21,5 @@ const bk_block bk_sqrt = {
     .flags = 0,
     .eval = sqrt_eval,
     .synopsis = "SQRT(x): square root of x (NaN when x < 0)",
+    .native = "sqrt",
 };

@@ -21,4 +21,5 @@ const bk_block bk_tan = {
     .flags = 0,
     .eval = tan_eval,
     .synopsis = "TAN(x): tangent of x, x in radians",
+    .native = "tan",
 };

@@ -20,4 +20,5 @@ const bk_block bk_tanh = {
     .flags = 0,
     .eval = tanh_eval,
     .synopsis = "TANH(x): hyperbolic tangent of x, in (-1, 1)",
+    .native = "tanh",
 };

@@ -19,4 +19,5 @@ const bk_block bk_time = {
     .flags = BK_TIME_VARYING,
     .eval = time_eval,
     .synopsis = "TIME: the current simulation time",
+    .native = "time",
 };

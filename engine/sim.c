@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "diag.h"
+#include "gf.h"
 #include "parser.h"
 
 /* Scratch vectors (of nstocks) a method needs: Euler none, the Runge-Kutta methods five,
@@ -29,6 +30,7 @@ void sd_sim_options_default(sd_sim_options *o)
     o->seed = 0;
     o->rtol = 0;
     o->atol = 0;
+    o->native = SD_NATIVE_AUTO;
 }
 
 static double sim_pick(double opt, double model) { return isnan(opt) ? model : opt; }
@@ -95,6 +97,8 @@ sd_sim *sd_sim_new(const sd_model *m, const sd_sim_options *o, sd_diags *d)
         return NULL;
     }
     s->seed = o->seed;
+    s->native_mode = o->native;
+    s->native_status = NT_OFF;
     s->env.v = s->v;
     s->env.k = m->consts;
     s->env.fns = m->fns;
@@ -120,6 +124,8 @@ void sd_sim_free(sd_sim *s)
     free(s->row);
     free(s->ix);
     free(s->solved);
+    nt_unload(&s->native);
+    nt_source_free(&s->native_src);
     free(s);
 }
 
@@ -159,7 +165,10 @@ void sim_eval(sd_sim *s, double t, double step_time)
 {
     s->ctx.time = t;
     s->ctx.step_time = step_time;
-    vm_exec(&s->m->flow_prog, &s->env);
+    if (s->native_active)
+        s->native.eval(s->v, t, &s->native_env);
+    else
+        vm_exec(&s->m->flow_prog, &s->env);
     s->evals += s->m->flow_elements;
 }
 
@@ -183,13 +192,44 @@ static int sim_find_nonfinite(const sd_sim *s)
     return -1;
 }
 
+/* 1 when some value in v[from, to) is NaN or infinite: x - x is 0 for every finite x and NaN
+ * otherwise, and a NaN stays in a sum. Eight sums, so that the adds do not wait on each other
+ * (the compiler may not reorder one sum of doubles). */
+static int sim_any_nonfinite(const double *v, int from, int to)
+{
+    double a[8] = {0};
+    int i = from;
+    for (; i + 8 <= to; i += 8) {
+        a[0] += v[i] - v[i];
+        a[1] += v[i + 1] - v[i + 1];
+        a[2] += v[i + 2] - v[i + 2];
+        a[3] += v[i + 3] - v[i + 3];
+        a[4] += v[i + 4] - v[i + 4];
+        a[5] += v[i + 5] - v[i + 5];
+        a[6] += v[i + 6] - v[i + 6];
+        a[7] += v[i + 7] - v[i + 7];
+    }
+    for (; i < to; i++)
+        a[0] += v[i] - v[i];
+    return (a[0] + a[1] + a[2] + a[3] + a[4] + a[5] + a[6] + a[7]) != 0.0;
+}
+
 static int sim_check_finite(sd_sim *s, double t)
 {
     const sd_model *m = s->m;
-    double acc = 0.0;
-    for (int i = 0; i < m->nslots; i++)
-        acc += s->v[i] - s->v[i]; /* NaN exactly when some value is NaN or infinite */
-    if (acc == 0.0)
+    int bad_seen = 0;
+    if (s->native_active && !s->full_check) {
+        /* native code: only the values an evaluation changes, and the stocks, can have
+         * become non-finite since the full check at the run's start */
+        const int *r = s->native_src.dyn_ranges;
+        for (int k = 0; k < s->native_src.ndyn_ranges; k++)
+            bad_seen |= sim_any_nonfinite(s->v, r[2 * k], r[2 * k + 1]);
+        bad_seen |= sim_any_nonfinite(s->v, m->stock_base, m->stock_base + m->nstocks);
+    } else {
+        bad_seen = sim_any_nonfinite(s->v, 0, m->nslots);
+    }
+    s->full_check = 0;
+    if (!bad_seen)
         return SD_OK;
     int bad = sim_find_nonfinite(s);
     if (bad < 0)
@@ -246,6 +286,7 @@ static int sim_initialize(sd_sim *s, sd_diags *d)
     const sd_model *m = s->m;
     s->d = d;
     s->stopped = 0;
+    s->native_active = 0; /* the equilibrium solve and analyses evaluate with the VM */
     s->evals = 0;
     memcpy(s->v, s->params, (size_t)m->nslots * sizeof(double));
     s->ctx.dt = s->dt;
@@ -304,6 +345,114 @@ void sd_sim_derivatives(sd_sim *s, double t, const double *y, double *dydt)
     memcpy(dydt, s->v + m->deriv_base, (size_t)m->nstocks * sizeof(double));
 }
 
+/* ---- native code ---- */
+
+/* The callbacks generated code makes for what it does not compute itself. */
+static double sim_nt_call(void *sim, int fn, const double *args, int nargs)
+{
+    sd_sim *s = sim;
+    return s->m->fns[fn]->eval(&s->ctx, args, nargs);
+}
+
+static double sim_nt_call_state(void *sim, int fn, const double *args, int nargs, double *state)
+{
+    sd_sim *s = sim;
+    return s->m->fns[fn]->eval_state(&s->ctx, args, nargs, state);
+}
+
+static double sim_nt_lookup(void *sim, int gf, double x)
+{
+    sd_sim *s = sim;
+    return gf_eval(s->m->gfs[gf], x);
+}
+
+static double sim_nt_area(void *sim, int gf, double from, double to)
+{
+    sd_sim *s = sim;
+    return gf_area(s->m->gfs[gf], from, to);
+}
+
+enum {
+    SIM_NATIVE_MAX = 400000, /* unrolled VM instructions: beyond, compiling takes too long */
+};
+#define SIM_NATIVE_WORTH 3e8 /* VM instructions a run must execute for AUTO to compile (~1 s) */
+
+static int sim_native_mode(const sd_sim *s)
+{
+    if (s->native_mode != SD_NATIVE_AUTO)
+        return s->native_mode;
+    const char *e = getenv("SIMPLE_NATIVE");
+    if (e && strcmp(e, "on") == 0)
+        return SD_NATIVE_ON;
+    if (e && strcmp(e, "off") == 0)
+        return SD_NATIVE_OFF;
+    return SD_NATIVE_AUTO;
+}
+
+/* Evaluations a run makes per step, for AUTO's estimate (adaptive methods: a guess). */
+static double sim_evals_per_step(sd_method method)
+{
+    switch (method) {
+    case SD_EULER: return 1;
+    case SD_RK2:
+    case SD_RK2_HEUN: return 2;
+    case SD_RK4: return 4;
+    default: return 6;
+    }
+}
+
+/* After the initial values: specialise and load native code when the mode and the run call for
+ * it; otherwise the VM runs, and native_status says why. */
+static void sim_attach_native(sd_sim *s)
+{
+    const sd_model *m = s->m;
+    int mode = sim_native_mode(s);
+    s->native_status = NT_OFF;
+    if (mode == SD_NATIVE_OFF)
+        return;
+    double per_eval = nt_estimate(m, &m->flow_prog);
+    s->native_status = NT_SHORT;
+    if (mode == SD_NATIVE_AUTO &&
+        per_eval * sim_evals_per_step(s->method) * (double)(s->nsteps + 1) < SIM_NATIVE_WORTH)
+        return;
+    nt_source src;
+    int rc = nt_generate(m, s->v, &s->ctx, SIM_NATIVE_MAX, &src);
+    if (rc == NT_OK) {
+        if (s->native.eval && s->native_src.size == src.size &&
+            memcmp(s->native_src.text, src.text, src.size) == 0) {
+            nt_source_free(&src); /* the same as the last run's: keep what is loaded */
+        } else {
+            nt_unload(&s->native);
+            nt_source_free(&s->native_src);
+            s->native_src = src;
+            char log[4400];
+            rc = nt_load(&s->native_src, &s->native, log, sizeof log);
+            if (rc == NT_COMPILE_FAILED)
+                dg_warning(s->d, m->path, 0, 0, NULL, "the C compiler's messages are in %s", log);
+        }
+    }
+    s->native_status = rc;
+    if (rc != NT_OK) {
+        nt_unload(&s->native);
+        nt_source_free(&s->native_src);
+        if (mode == SD_NATIVE_ON || rc == NT_COMPILE_FAILED || rc == NT_LOAD_FAILED)
+            dg_warning(s->d, m->path, 0, 0, NULL, "native code not used (%s); interpreting",
+                       nt_reason(rc));
+        return;
+    }
+    s->native_env = (nt_env){s, sim_nt_call, sim_nt_call_state, sim_nt_lookup, sim_nt_area};
+    s->native.constants(s->v);
+    s->native_active = 1;
+    s->full_check = 1;
+}
+
+int sd_sim_native_used(const sd_sim *s, const char **why)
+{
+    if (why)
+        *why = nt_reason(s->native_status);
+    return s->native_status == NT_OK;
+}
+
 int sd_sim_run(sd_sim *s, sd_row_fn on_row, void *user, sd_diags *d)
 {
     const sd_model *m = s->m;
@@ -323,6 +472,7 @@ int sd_sim_run(sd_sim *s, sd_row_fn on_row, void *user, sd_diags *d)
     if (s->save_every < 1)
         s->save_every = 1;
     s->saveper = saveper;
+    sim_attach_native(s);
 
     if (s->method == SD_RK45)
         return ig_run_rk45(s);

@@ -9,6 +9,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "model.h"
+#include "native.h"
 
 struct sd_sim {
     const sd_model *m;     /* the compiled model (shared, read-only) */
@@ -35,6 +36,13 @@ struct sd_sim {
     void *user;            /* its argument */
     sd_diags *d;           /* where a run failure is reported */
     int stopped;           /* the callback asked to stop */
+    int native_mode;       /* sd_native: asked for */
+    int native_active;     /* sim_eval runs native.eval (only inside sd_sim_run) */
+    int native_status;     /* NT_OK, or why the last run was interpreted */
+    nt_code native;        /* loaded native code (kept for the next run), or none */
+    nt_source native_src;  /* the source it was made from */
+    nt_env native_env;     /* its callbacks into this simulation */
+    int full_check;        /* the next finite check looks at every slot, not only the varying */
 };
 
 /* Runs the per-evaluation program at time t; step_time is the start of the current step. */

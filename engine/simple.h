@@ -112,7 +112,16 @@ typedef struct {
     int method;                      /* -1 = model's method, else an sd_method */
     unsigned long seed;              /* random stream seed (0 = default) */
     double rtol, atol;               /* adaptive tolerances; 0 = defaults (1e-10, 1e-12) */
+    int native;                      /* an sd_native: whether to compile the run to native code */
 } sd_sim_options;
+/* Native code (engine/native.h): at the start of a run the per-evaluation program can be
+ * specialised on the run's constants and compiled by the system's C compiler, kept in a cache
+ * folder ($SIMPLE_CACHE_DIR, else ~/.cache/simple) for the next run with the same constants.
+ * It computes exactly what the interpreter computes. AUTO compiles when the run is long enough
+ * to gain from it (about a second of interpreting) and a compiler is there; the environment
+ * variable SIMPLE_NATIVE=on|off|auto overrides AUTO. When native code cannot be had, the
+ * interpreter runs (with a warning when ON asked for it). */
+typedef enum { SD_NATIVE_AUTO = 0, SD_NATIVE_ON, SD_NATIVE_OFF } sd_native;
 void sd_sim_options_default(sd_sim_options *o);
 
 /* Creates a simulation of m. Allocates everything the run needs: the step loop never
@@ -142,6 +151,10 @@ int sd_sim_initial_state(sd_sim *s, double *y, sd_diags *d);
 /* The stocks' derivatives at time t with the stocks set to y, after sd_sim_initial_state.
  * Leaves the simulation's values at that state. */
 void sd_sim_derivatives(sd_sim *s, double t, const double *y, double *dydt);
+
+/* Whether the last run used native code (1) or the interpreter (0); *why, when not NULL,
+ * gets a short reason. */
+int sd_sim_native_used(const sd_sim *s, const char **why);
 
 /* Number of variable evaluations the last run performed (for benchmarks). */
 double sd_sim_evaluations(const sd_sim *s);

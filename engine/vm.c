@@ -69,27 +69,23 @@ void vm_exec(const vm_program *p, const vm_env *env)
         case VM_CONST: *sp++ = top; top = k[ins->a]; break;
         case VM_LOAD: *sp++ = top; top = v[ins->a]; break;
         case VM_STORE: v[ins->a] = top; top = *--sp; break;
-        case VM_ADD: top = *--sp + top; break;
-        case VM_SUB: top = *--sp - top; break;
-        case VM_MUL: top = *--sp * top; break;
-        case VM_DIV: top = *--sp / top; break;
-        case VM_MOD: {
-            double x = *--sp;
-            top = x - top * floor(x / top);
-            break;
-        }
-        case VM_REM: top = fmod(*--sp, top); break;
-        case VM_POW: top = pow(*--sp, top); break;
-        case VM_LT: top = *--sp < top; break;
-        case VM_LE: top = *--sp <= top; break;
-        case VM_GT: top = *--sp > top; break;
-        case VM_GE: top = *--sp >= top; break;
-        case VM_EQ: top = *--sp == top; break;
-        case VM_NE: top = *--sp != top; break;
-        case VM_AND: { double x = *--sp; top = (x != 0.0) && (top != 0.0); break; }
-        case VM_OR: { double x = *--sp; top = (x != 0.0) || (top != 0.0); break; }
-        case VM_NEG: top = -top; break;
-        case VM_NOT: top = top == 0.0; break;
+        case VM_ADD: top = vm_binary(VM_ADD, *--sp, top); break;
+        case VM_SUB: top = vm_binary(VM_SUB, *--sp, top); break;
+        case VM_MUL: top = vm_binary(VM_MUL, *--sp, top); break;
+        case VM_DIV: top = vm_binary(VM_DIV, *--sp, top); break;
+        case VM_MOD: top = vm_binary(VM_MOD, *--sp, top); break;
+        case VM_REM: top = vm_binary(VM_REM, *--sp, top); break;
+        case VM_POW: top = vm_binary(VM_POW, *--sp, top); break;
+        case VM_LT: top = vm_binary(VM_LT, *--sp, top); break;
+        case VM_LE: top = vm_binary(VM_LE, *--sp, top); break;
+        case VM_GT: top = vm_binary(VM_GT, *--sp, top); break;
+        case VM_GE: top = vm_binary(VM_GE, *--sp, top); break;
+        case VM_EQ: top = vm_binary(VM_EQ, *--sp, top); break;
+        case VM_NE: top = vm_binary(VM_NE, *--sp, top); break;
+        case VM_AND: top = vm_binary(VM_AND, *--sp, top); break;
+        case VM_OR: top = vm_binary(VM_OR, *--sp, top); break;
+        case VM_NEG: top = vm_unary(VM_NEG, top); break;
+        case VM_NOT: top = vm_unary(VM_NOT, top); break;
         case VM_JMPF: {
             double c = top;
             top = *--sp;
@@ -188,25 +184,17 @@ void vm_exec(const vm_program *p, const vm_env *env)
         }
         case VM_DIMIDX: *sp++ = top; top = env->ix[ins->fn] + 1; break;
         case VM_DUP: *sp++ = top; break;
-        case VM_MIN2: {
-            double x = *--sp;
-            top = (x != x || top != top) ? NAN : (x < top ? x : top);
-            break;
-        }
-        case VM_MAX2: {
-            double x = *--sp;
-            top = (x != x || top != top) ? NAN : (x > top ? x : top);
-            break;
-        }
-        case VM_MAX0: top = top > 0.0 ? top : (top == top ? 0.0 : top); break;
-        case VM_LOADADD: top += v[ins->a]; break;
-        case VM_LOADSUB: top -= v[ins->a]; break;
-        case VM_LOADMUL: top *= v[ins->a]; break;
-        case VM_LOADDIV: top /= v[ins->a]; break;
-        case VM_CONSTMUL: top *= k[ins->a]; break;
-        case VM_CONSTDIV: top /= k[ins->a]; break;
-        case VM_CONSTADD: top += k[ins->a]; break;
-        case VM_CONSTSUB: top -= k[ins->a]; break;
+        case VM_MIN2: top = vm_binary(VM_MIN2, *--sp, top); break;
+        case VM_MAX2: top = vm_binary(VM_MAX2, *--sp, top); break;
+        case VM_MAX0: top = vm_unary(VM_MAX0, top); break;
+        case VM_LOADADD: top = vm_binary(VM_ADD, top, v[ins->a]); break;
+        case VM_LOADSUB: top = vm_binary(VM_SUB, top, v[ins->a]); break;
+        case VM_LOADMUL: top = vm_binary(VM_MUL, top, v[ins->a]); break;
+        case VM_LOADDIV: top = vm_binary(VM_DIV, top, v[ins->a]); break;
+        case VM_CONSTMUL: top = vm_binary(VM_MUL, top, k[ins->a]); break;
+        case VM_CONSTDIV: top = vm_binary(VM_DIV, top, k[ins->a]); break;
+        case VM_CONSTADD: top = vm_binary(VM_ADD, top, k[ins->a]); break;
+        case VM_CONSTSUB: top = vm_binary(VM_SUB, top, k[ins->a]); break;
         case VM_NOPS: break;
         }
     }

@@ -7,6 +7,7 @@
 #ifndef SIMPLE_VM_H
 #define SIMPLE_VM_H
 
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 
@@ -88,6 +89,43 @@ typedef struct {
 } vm_env;
 
 void vm_exec(const vm_program *p, const vm_env *env);
+
+/* The arithmetic of the opcodes that combine x and y (the value on top) into one, and of
+ * those that change the top alone: the one definition, used by the VM and by the native
+ * code generator when it folds known values. */
+static inline double vm_binary(vm_opcode op, double x, double y)
+{
+    switch (op) {
+    case VM_ADD: return x + y;
+    case VM_SUB: return x - y;
+    case VM_MUL: return x * y;
+    case VM_DIV: return x / y;
+    case VM_MOD: return x - y * floor(x / y);
+    case VM_REM: return fmod(x, y);
+    case VM_POW: return pow(x, y);
+    case VM_LT: return x < y;
+    case VM_LE: return x <= y;
+    case VM_GT: return x > y;
+    case VM_GE: return x >= y;
+    case VM_EQ: return x == y;
+    case VM_NE: return x != y;
+    case VM_AND: return (x != 0.0) && (y != 0.0);
+    case VM_OR: return (x != 0.0) || (y != 0.0);
+    case VM_MIN2: return (x != x || y != y) ? NAN : (x < y ? x : y);
+    case VM_MAX2: return (x != x || y != y) ? NAN : (x > y ? x : y);
+    default: return NAN;
+    }
+}
+
+static inline double vm_unary(vm_opcode op, double x)
+{
+    switch (op) {
+    case VM_NEG: return -x;
+    case VM_NOT: return x == 0.0;
+    case VM_MAX0: return x > 0.0 ? x : (x == x ? 0.0 : x);
+    default: return NAN;
+    }
+}
 
 extern const char *const vm_op_names[VM_NOPS];
 extern const char *const vm_op_synopsis[VM_NOPS];

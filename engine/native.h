@@ -1,0 +1,92 @@
+/* native.h: the per-evaluation program as native code, specialised on one run (prefix nt_).
+ *
+ * At the start of a run every constant of the run is known (the model's numbers after --set,
+ * the initial-time values, the equilibrium solve). native_gen.c executes the per-evaluation
+ * program symbolically against them: loops are unrolled, constant subscripts and branches
+ * resolved, constant arithmetic folded (with the VM's own operations), and what still depends on
+ * time or the stocks is written out as straight-line C. native.c compiles that C with the
+ * system's C compiler into a shared object in a cache folder and loads it. The result computes
+ * bit for bit what the VM computes (tests/test_native.c runs both on every model it has).
+ * Nothing here is needed for correctness: when no compiler is found the VM runs.
+ */
+#ifndef SIMPLE_NATIVE_H
+#define SIMPLE_NATIVE_H
+
+#include <stddef.h>
+
+#include "model.h"
+
+/* The interface of generated code, defined once: the engine compiles this macro and pastes its
+ * text (NT_TEXT) at the top of every generated file, so the two sides cannot differ. The
+ * callbacks run the builtins and tables the generated code does not write out itself. */
+#define NT_ABI                                                                                 \
+    typedef struct nt_env {                                                                    \
+        void *sim;                                                                             \
+        double (*call)(void *sim, int fn, const double *args, int nargs);                      \
+        double (*call_state)(void *sim, int fn, const double *args, int nargs, double *state); \
+        double (*lookup)(void *sim, int gf, double x);                                         \
+        double (*area)(void *sim, int gf, double from, double to);                             \
+    } nt_env;
+NT_ABI
+#define NT_STR_(...) #__VA_ARGS__
+#define NT_STR(...) NT_STR_(__VA_ARGS__)
+#define NT_TEXT NT_STR(NT_ABI)
+
+/* The functions every generated file defines. */
+typedef void (*nt_constants_fn)(double *v);                         /* run-constant results */
+typedef void (*nt_eval_fn)(double *v, double time, const nt_env *e); /* one evaluation */
+
+/* Generated source for one run. */
+typedef struct {
+    char *text;         /* the C file (malloc'd, NUL-terminated) */
+    size_t size;        /* its length */
+    int *dyn_ranges;    /* pairs [first, end) of the slots an evaluation writes with values that
+                           vary (malloc'd): the finite check after each step looks only there */
+    int ndyn_ranges;
+    long instructions;  /* VM instructions the unrolled program stood for */
+} nt_source;
+
+/* Why no native code: NT_OK, or a reason (nt_reason). */
+enum {
+    NT_OK = 0,
+    NT_OFF,            /* not asked for */
+    NT_SHORT,          /* AUTO: the run is too short to gain from compiling */
+    NT_TOO_BIG,
+    NT_UNSUPPORTED,
+    NT_NO_COMPILER,
+    NT_COMPILE_FAILED,
+    NT_LOAD_FAILED,
+};
+
+/* VM instructions one evaluation of p executes at most (loops counted in full, both arms of
+ * every branch): the size of the unrolled program and the interpreter's work per evaluation. */
+double nt_estimate(const sd_model *m, const vm_program *p);
+
+/* Writes the per-evaluation program of m specialised on the values in v (after the initial
+ * values and the equilibrium solve), into *out. The slots an evaluation writes and the stocks,
+ * the PREVIOUS copies and block states are not constants; everything else read is. Returns
+ * NT_OK, NT_TOO_BIG past max_instructions, or NT_UNSUPPORTED (a shape the generator does not
+ * know; the VM runs it). */
+int nt_generate(const sd_model *m, const double *v, const bk_ctx *ctx, long max_instructions,
+                nt_source *out);
+void nt_source_free(nt_source *src);
+
+/* Loaded native code. */
+typedef struct nt_code nt_code;
+struct nt_code {
+    void *handle;                 /* dlopen's */
+    nt_constants_fn constants;    /* stores the run's constant results into v */
+    nt_eval_fn eval;              /* the evaluation */
+};
+
+/* The folder compiled code is kept in: $SIMPLE_CACHE_DIR, else $XDG_CACHE_HOME/simple, else
+ * $HOME/.cache/simple; created (mode 0700) when missing. Returns 0 or -1. */
+int nt_cache_dir(char *out, size_t size);
+/* Finds src in the cache (the stored source must equal it byte for byte) or compiles it there
+ * with $SIMPLE_CC (default cc), then loads it into *code. log gets the compiler's messages on
+ * NT_COMPILE_FAILED (a path). Returns NT_OK or a reason. */
+int nt_load(const nt_source *src, nt_code *code, char *log, size_t logsize);
+void nt_unload(nt_code *code);
+const char *nt_reason(int status);
+
+#endif

@@ -1,0 +1,900 @@
+/* native_gen.c: the per-evaluation program, specialised on one run's constants, as C source
+ * (see native.h).
+ *
+ * The program is executed symbolically: a value on the stack is either a known number or a
+ * temporary of the generated C. Loop registers are concrete, so loops unroll and every
+ * register subscript becomes a fixed slot; a known branch condition picks its arm; known
+ * operands are folded with the VM's own operations (vm_binary, the blocks' evaluators,
+ * gf_eval), so the folded numbers are the VM's bit for bit. What is left is written as one
+ * statement per operation, in the VM's order, with no reassociation, so that the C compiler
+ * (in ISO mode, without contraction) computes what the VM computes.
+ */
+#include "native.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gf.h"
+#include "gf_core.h"
+
+/* A value of the symbolic stack. */
+typedef struct {
+    int known; /* 1: a number known now */
+    double k;  /* known: the number */
+    int t;     /* otherwise: the temporary tN holding it */
+} ng_val;
+
+/* A slot's forwarded value (the last stored or loaded in this evaluation), undone when a
+ * branch arm ends, since its temporaries are out of scope there. */
+typedef struct {
+    int slot;    /* the slot */
+    int had;     /* it had a forwarded value before */
+    ng_val old;  /* that value */
+} ng_undo;
+
+typedef struct {
+    const sd_model *m;          /* the model */
+    const vm_program *p;        /* its per-evaluation program */
+    const double *v;            /* the run's values after the initial ones */
+    const bk_ctx *ctx;          /* for folding builtins (dt, start, stop) */
+    FILE *out;                  /* the evaluation's body */
+    FILE *pro;                  /* the constants' stores */
+    ng_val *stack;              /* symbolic stack */
+    int sp;
+    int *ix;                    /* loop registers, concrete */
+    ng_val *fwd;                /* nslots: forwarded values */
+    unsigned char *has_fwd;     /* nslots: fwd is set */
+    unsigned char *varies;      /* nslots: not a constant of the run (written, stock, state) */
+    unsigned char *special;     /* nslots: also written outside the program: always stored */
+    unsigned char *dyn;         /* nslots: stored with a value that is not known */
+    unsigned char *konst;       /* nslots: stored with a known value, in the prologue */
+    unsigned char *stores;      /* nslots: times stored (capped at 2) */
+    ng_undo *undo;              /* the undo log of forwarded values inside branches */
+    int nundo, capundo;
+    int *inner;                 /* slots stored inside branches, forgotten after them */
+    int ninner, capinner;
+    int depth;                  /* nesting of branches on unknown conditions */
+    int ntemps;                 /* temporaries so far */
+    unsigned char *tables;      /* ngfs: looked up at values known only when the model runs */
+    long count;                 /* instructions executed */
+    long max;                   /* the limit */
+    int omit_constant_stores;   /* known stores go to the prologue, not to every evaluation */
+    int status;                 /* NT_OK until something fails */
+} ng_state;
+
+/* ---- output ---- */
+
+/* A number as a C literal that reads back exactly. */
+static void ng_literal(FILE *out, double x)
+{
+    if (isnan(x))
+        fputs("NAN", out);
+    else if (isinf(x))
+        fputs(x > 0 ? "INFINITY" : "(-INFINITY)", out);
+    else if (x < 0 || (x == 0 && signbit(x)))
+        fprintf(out, "(%a)", x);
+    else
+        fprintf(out, "%a", x);
+}
+
+/* A value as an operand; the temporary -1 stands for the parameter `time`. */
+static void ng_operand(FILE *out, ng_val x)
+{
+    if (x.known)
+        ng_literal(out, x.k);
+    else if (x.t < 0)
+        fputs("time", out);
+    else
+        fprintf(out, "t%d", x.t);
+}
+
+/* Starts "const double tN = " and returns N. */
+static int ng_new_temp(ng_state *g)
+{
+    int t = g->ntemps++;
+    fprintf(g->out, "const double t%d = ", t);
+    return t;
+}
+
+static ng_val ng_temp(int t) { return (ng_val){0, 0.0, t}; }
+static ng_val ng_known(double k) { return (ng_val){1, k, -1}; }
+
+/* ---- the stack ---- */
+
+static void ng_push(ng_state *g, ng_val x)
+{
+    if (g->sp >= g->p->max_stack + 4) {
+        g->status = NT_UNSUPPORTED;
+        return;
+    }
+    g->stack[g->sp++] = x;
+}
+
+static ng_val ng_pop(ng_state *g)
+{
+    if (g->sp <= 0) {
+        g->status = NT_UNSUPPORTED;
+        return ng_known(0);
+    }
+    return g->stack[--g->sp];
+}
+
+/* ---- slots ---- */
+
+static void ng_set_fwd(ng_state *g, int slot, ng_val x)
+{
+    if (g->depth > 0) {
+        if (g->nundo == g->capundo) {
+            int cap = g->capundo ? 2 * g->capundo : 256;
+            ng_undo *u = realloc(g->undo, (size_t)cap * sizeof *u);
+            if (!u) {
+                g->status = NT_UNSUPPORTED;
+                return;
+            }
+            g->undo = u;
+            g->capundo = cap;
+        }
+        g->undo[g->nundo++] = (ng_undo){slot, g->has_fwd[slot], g->fwd[slot]};
+    }
+    g->fwd[slot] = x;
+    g->has_fwd[slot] = 1;
+}
+
+static void ng_undo_to(ng_state *g, int mark)
+{
+    while (g->nundo > mark) {
+        const ng_undo *u = &g->undo[--g->nundo];
+        g->fwd[u->slot] = u->old;
+        g->has_fwd[u->slot] = (unsigned char)u->had;
+    }
+}
+
+static int ng_slot_ok(ng_state *g, int slot)
+{
+    if (slot < 0 || slot >= g->m->nslots) {
+        g->status = NT_UNSUPPORTED;
+        return 0;
+    }
+    return 1;
+}
+
+/* The value of a slot: forwarded, a constant of the run, or read once into a temporary. */
+static ng_val ng_load(ng_state *g, int slot)
+{
+    if (!ng_slot_ok(g, slot))
+        return ng_known(0);
+    if (g->has_fwd[slot])
+        return g->fwd[slot];
+    if (!g->varies[slot])
+        return ng_known(g->v[slot]);
+    int t = ng_new_temp(g);
+    fprintf(g->out, "v[%d];\n", slot);
+    ng_val x = ng_temp(t);
+    ng_set_fwd(g, slot, x);
+    return x;
+}
+
+static void ng_store(ng_state *g, int slot, ng_val x)
+{
+    if (!ng_slot_ok(g, slot))
+        return;
+    if (!g->varies[slot]) {
+        g->status = NT_UNSUPPORTED; /* a slot taken for a constant of the run */
+        return;
+    }
+    if (g->stores[slot] < 2)
+        g->stores[slot]++;
+    if (x.known && g->depth == 0 && g->omit_constant_stores && !g->special[slot]) {
+        /* the same number at every evaluation: stored once, before the run's first */
+        fprintf(g->pro, "v[%d] = ", slot);
+        ng_literal(g->pro, x.k);
+        fputs(";\n", g->pro);
+        g->konst[slot] = 1;
+    } else {
+        fprintf(g->out, "v[%d] = ", slot);
+        ng_operand(g->out, x);
+        fputs(";\n", g->out);
+        g->dyn[slot] = 1;
+    }
+    if (g->depth > 0) {
+        if (g->ninner == g->capinner) {
+            int cap = g->capinner ? 2 * g->capinner : 64;
+            int *in = realloc(g->inner, (size_t)cap * sizeof *in);
+            if (!in) {
+                g->status = NT_UNSUPPORTED;
+                return;
+            }
+            g->inner = in;
+            g->capinner = cap;
+        }
+        g->inner[g->ninner++] = slot;
+    }
+    ng_set_fwd(g, slot, x);
+}
+
+/* ---- operations ---- */
+
+/* The C form of a VM operation on x (and y), as the VM computes it (vm.c). */
+static void ng_write_op(FILE *out, int op, ng_val x, ng_val y)
+{
+#define X ng_operand(out, x)
+#define Y ng_operand(out, y)
+#define S(s) fputs(s, out)
+    switch (op) {
+    case VM_ADD: X; S(" + "); Y; break;
+    case VM_SUB: X; S(" - "); Y; break;
+    case VM_MUL: X; S(" * "); Y; break;
+    case VM_DIV: X; S(" / "); Y; break;
+    case VM_MOD: X; S(" - "); Y; S(" * floor("); X; S(" / "); Y; S(")"); break;
+    case VM_REM: S("fmod("); X; S(", "); Y; S(")"); break;
+    case VM_POW: S("pow("); X; S(", "); Y; S(")"); break;
+    case VM_LT: S("(double)("); X; S(" < "); Y; S(")"); break;
+    case VM_LE: S("(double)("); X; S(" <= "); Y; S(")"); break;
+    case VM_GT: S("(double)("); X; S(" > "); Y; S(")"); break;
+    case VM_GE: S("(double)("); X; S(" >= "); Y; S(")"); break;
+    case VM_EQ: S("(double)("); X; S(" == "); Y; S(")"); break;
+    case VM_NE: S("(double)("); X; S(" != "); Y; S(")"); break;
+    case VM_AND: S("(double)(("); X; S(" != 0.0) && ("); Y; S(" != 0.0))"); break;
+    case VM_OR: S("(double)(("); X; S(" != 0.0) || ("); Y; S(" != 0.0))"); break;
+    case VM_MIN2: S("("); X; S(" != "); X; S(" || "); Y; S(" != "); Y; S(") ? NAN : ("); X;
+        S(" < "); Y; S(" ? "); X; S(" : "); Y; S(")"); break;
+    case VM_MAX2: S("("); X; S(" != "); X; S(" || "); Y; S(" != "); Y; S(") ? NAN : ("); X;
+        S(" > "); Y; S(" ? "); X; S(" : "); Y; S(")"); break;
+    case VM_NEG: S("-"); X; break;
+    case VM_NOT: S("(double)("); X; S(" == 0.0)"); break;
+    case VM_MAX0: X; S(" > 0.0 ? "); X; S(" : ("); X; S(" == "); X; S(" ? 0.0 : "); X; S(")");
+        break;
+    default: break;
+    }
+#undef X
+#undef Y
+#undef S
+}
+
+static ng_val ng_binary(ng_state *g, int op, ng_val x, ng_val y)
+{
+    if (x.known && y.known)
+        return ng_known(vm_binary((vm_opcode)op, x.k, y.k));
+    int t = ng_new_temp(g);
+    ng_write_op(g->out, op, x, y);
+    fputs(";\n", g->out);
+    return ng_temp(t);
+}
+
+static ng_val ng_unary(ng_state *g, int op, ng_val x)
+{
+    if (x.known)
+        return ng_known(vm_unary((vm_opcode)op, x.k));
+    int t = ng_new_temp(g);
+    ng_write_op(g->out, op, x, x);
+    fputs(";\n", g->out);
+    return ng_temp(t);
+}
+
+/* Writes `{ const double a_[] = {args}; ` (or a null pointer for none) and returns the name
+ * to pass; the caller closes the brace. */
+static const char *ng_args(ng_state *g, const ng_val *args, int n)
+{
+    if (n == 0) {
+        fputs("{ ", g->out);
+        return "(const double *)0";
+    }
+    fputs("{ const double a_[] = {", g->out);
+    for (int i = 0; i < n; i++) {
+        if (i)
+            fputs(", ", g->out);
+        ng_operand(g->out, args[i]);
+    }
+    fputs("}; ", g->out);
+    return "a_";
+}
+
+/* A call of a builtin without state. */
+static ng_val ng_call(ng_state *g, int fn, const ng_val *args, int n)
+{
+    const bk_block *b = g->m->fns[fn];
+    int known = 1;
+    double a[256];
+    for (int i = 0; i < n; i++) {
+        known &= args[i].known;
+        a[i] = args[i].k;
+    }
+    if (known && b->eval && !(b->flags & BK_TIME_VARYING))
+        return ng_known(b->eval(g->ctx, a, n));
+    if (b->native && strcmp(b->native, "time") == 0 && n == 0)
+        return ng_temp(-1); /* the parameter `time` (ng_operand) */
+    if (b->native && n == 1) {
+        int t = ng_new_temp(g);
+        fprintf(g->out, "%s(", b->native);
+        ng_operand(g->out, args[0]);
+        fputs(");\n", g->out);
+        return ng_temp(t);
+    }
+    int t = g->ntemps++;
+    fprintf(g->out, "double t%d; ", t);
+    const char *name = ng_args(g, args, n);
+    fprintf(g->out, "t%d = e->call(e->sim, %d, %s, %d); }\n", t, fn, name, n);
+    return ng_temp(t);
+}
+
+/* A call of a builtin that keeps state at slots [state, state + n_state). */
+static ng_val ng_call_state(ng_state *g, int fn, const ng_val *args, int n, int state)
+{
+    const bk_block *b = g->m->fns[fn];
+    if (!ng_slot_ok(g, state) || !ng_slot_ok(g, state + (b->n_state > 0 ? b->n_state : 1) - 1))
+        return ng_known(0);
+    int t = g->ntemps++;
+    fprintf(g->out, "double t%d; ", t);
+    const char *name = ng_args(g, args, n);
+    fprintf(g->out, "t%d = e->call_state(e->sim, %d, %s, %d, v + %d); }\n", t, fn, name, n,
+            state);
+    for (int i = 0; i < b->n_state; i++) /* the block may have changed them */
+        if (g->has_fwd[state + i])
+            g->has_fwd[state + i] = 0; /* not undone: a stale value must never be reused */
+    return ng_temp(t);
+}
+
+static ng_val ng_lookup(ng_state *g, int gf, ng_val x)
+{
+    if (gf < 0 || gf >= g->m->ngfs) {
+        g->status = NT_UNSUPPORTED;
+        return ng_known(0);
+    }
+    const xm_gf *table = g->m->gfs[gf];
+    if (x.known)
+        return ng_known(gf_eval(table, x.k));
+    /* the table's points go into the file (ng_write_tables), interpolated by gf_core.h */
+    g->tables[gf] = 1;
+    int t = ng_new_temp(g);
+    fprintf(g->out, "g%d(", gf);
+    ng_operand(g->out, x);
+    fputs(");\n", g->out);
+    return ng_temp(t);
+}
+
+static ng_val ng_area(ng_state *g, int gf, ng_val from, ng_val to)
+{
+    if (gf < 0 || gf >= g->m->ngfs) {
+        g->status = NT_UNSUPPORTED;
+        return ng_known(0);
+    }
+    if (from.known && to.known)
+        return ng_known(gf_area(g->m->gfs[gf], from.k, to.k));
+    int t = ng_new_temp(g);
+    fprintf(g->out, "e->area(e->sim, %d, ", gf);
+    ng_operand(g->out, from);
+    fputs(", ", g->out);
+    ng_operand(g->out, to);
+    fputs(");\n", g->out);
+    return ng_temp(t);
+}
+
+/* A table chosen by a subscript i (LOOKUPD, GFAREAD): tables gf .. gf + n - 1. */
+static ng_val ng_lookup_chosen(ng_state *g, int gf, int n, ng_val i, ng_val x, ng_val to,
+                               int area)
+{
+    double invalid = g->m->tables.invalid;
+    if (i.known) {
+        double fi = floor(i.k);
+        if (!(fi >= 0 && fi < n))
+            return ng_known(invalid);
+        return area ? ng_area(g, gf + (int)fi, x, to) : ng_lookup(g, gf + (int)fi, x);
+    }
+    if (gf < 0 || gf + n > g->m->ngfs) {
+        g->status = NT_UNSUPPORTED;
+        return ng_known(0);
+    }
+    int t = g->ntemps++;
+    fprintf(g->out, "double t%d; { const double f_ = floor(", t);
+    ng_operand(g->out, i);
+    fprintf(g->out, "); t%d = (f_ >= 0 && f_ < %d) ? ", t, n);
+    if (area) {
+        fprintf(g->out, "e->area(e->sim, %d + (int)f_, ", gf);
+        ng_operand(g->out, x);
+        fputs(", ", g->out);
+        ng_operand(g->out, to);
+    } else {
+        fprintf(g->out, "e->lookup(e->sim, %d + (int)f_, ", gf);
+        ng_operand(g->out, x);
+    }
+    fputs(") : ", g->out);
+    ng_literal(g->out, invalid);
+    fputs("; }\n", g->out);
+    return ng_temp(t);
+}
+
+/* An array access (LOADA) with its dynamic subscripts dyn[0 .. ndyn-1]. */
+static ng_val ng_access(ng_state *g, const vm_access *acc, const ng_val *dyn)
+{
+    const vm_term *terms = g->m->tables.terms + acc->first;
+    double invalid = g->m->tables.invalid;
+    int addr = acc->base, k = 0, unknown = 0;
+    for (int i = 0; i < acc->n; i++) {
+        const vm_term *t = &terms[i];
+        int idx;
+        if (t->kind == VM_TERM_REG) {
+            idx = g->ix[t->reg];
+            if (t->map)
+                idx = t->map[idx];
+        } else if (t->kind == VM_TERM_FIXED) {
+            idx = t->fixed;
+        } else {
+            ng_val d = dyn[k++];
+            if (!d.known) {
+                unknown++;
+                continue;
+            }
+            double x = floor(d.k) - 1; /* as vm_load_access */
+            idx = (x >= 0 && x < t->size) ? (int)x : -1;
+        }
+        if (idx < 0 || idx >= t->size)
+            return ng_known(invalid);
+        addr += idx * t->stride;
+    }
+    if (!unknown)
+        return ng_load(g, addr);
+    /* subscripts known only when the model runs: computed, checked, read from memory */
+    int r = g->ntemps++;
+    fprintf(g->out, "double t%d; { int ok_ = 1, a_ = %d; ", r, addr);
+    k = 0;
+    for (int i = 0; i < acc->n; i++) {
+        const vm_term *t = &terms[i];
+        if (t->kind != VM_TERM_DYN)
+            continue;
+        ng_val d = dyn[k++];
+        if (d.known)
+            continue;
+        fprintf(g->out, "{ const double x_ = floor(t%d) - 1; if (x_ >= 0 && x_ < %d) a_ += "
+                        "(int)x_ * %d; else ok_ = 0; } ",
+                d.t, t->size, t->stride);
+    }
+    fprintf(g->out, "t%d = ok_ ? v[a_] : ", r);
+    ng_literal(g->out, invalid);
+    fputs("; }\n", g->out);
+    return ng_temp(r);
+}
+
+/* ---- the program ---- */
+
+static void ng_run(ng_state *g, int from, int to);
+
+/* IF c THEN .. ELSE .. on a condition known only when the model runs, at the JMPF at pc (the
+ * compiler's shape: JMPF L; then-arm; JMP E; L: else-arm; E:). Returns where to go on. */
+static int ng_branch(ng_state *g, int pc, ng_val c)
+{
+    const vm_ins *code = g->p->code;
+    int L = code[pc].a;
+    if (L - 1 <= pc || L > g->p->n || code[L - 1].op != VM_JMP || code[L - 1].a < L ||
+        code[L - 1].a > g->p->n) {
+        g->status = NT_UNSUPPORTED;
+        return g->p->n;
+    }
+    int E = code[L - 1].a;
+    int r = g->ntemps++;
+    fprintf(g->out, "double t%d;\nif (", r);
+    ng_operand(g->out, c);
+    fputs(" != 0.0) {\n", g->out);
+    int sp = g->sp, mark = g->nundo, inner = g->ninner;
+    g->depth++;
+    ng_run(g, pc + 1, L - 1);
+    if (g->sp != sp + 1)
+        g->status = NT_UNSUPPORTED;
+    ng_val a = ng_pop(g);
+    fprintf(g->out, "t%d = ", r);
+    ng_operand(g->out, a);
+    fputs(";\n} else {\n", g->out);
+    ng_undo_to(g, mark);
+    ng_run(g, L, E);
+    if (g->sp != sp + 1)
+        g->status = NT_UNSUPPORTED;
+    ng_val b = ng_pop(g);
+    fprintf(g->out, "t%d = ", r);
+    ng_operand(g->out, b);
+    fputs(";\n}\n", g->out);
+    ng_undo_to(g, mark);
+    /* a slot stored in an arm holds whichever arm ran: read it from memory from now on */
+    for (int i = inner; i < g->ninner; i++)
+        g->has_fwd[g->inner[i]] = 0;
+    g->depth--;
+    if (g->depth == 0)
+        g->ninner = 0; /* kept until then: an enclosing branch's undo must not revive them */
+    ng_push(g, ng_temp(r));
+    return E;
+}
+
+/* Executes instructions from `from` until control reaches `to`. */
+static void ng_run(ng_state *g, int from, int to)
+{
+    const vm_ins *code = g->p->code;
+    const vm_tables *tab = &g->m->tables;
+    int pc = from;
+    while (pc != to && g->status == NT_OK) {
+        if (pc < 0 || pc >= g->p->n || ++g->count > g->max) {
+            g->status = pc < 0 || pc >= g->p->n ? NT_UNSUPPORTED : NT_TOO_BIG;
+            return;
+        }
+        const vm_ins *ins = &code[pc++];
+        int op = ins->op;
+        switch ((vm_opcode)op) {
+        case VM_CONST: ng_push(g, ng_known(g->m->consts[ins->a])); break;
+        case VM_LOAD: ng_push(g, ng_load(g, ins->a)); break;
+        case VM_STORE: ng_store(g, ins->a, ng_pop(g)); break;
+        case VM_LOADE: ng_push(g, ng_load(g, ins->a + g->ix[ins->fn])); break;
+        case VM_STOREE: ng_store(g, ins->a + g->ix[ins->fn], ng_pop(g)); break;
+        case VM_ADD: case VM_SUB: case VM_MUL: case VM_DIV: case VM_MOD: case VM_REM:
+        case VM_POW: case VM_LT: case VM_LE: case VM_GT: case VM_GE: case VM_EQ: case VM_NE:
+        case VM_AND: case VM_OR: case VM_MIN2: case VM_MAX2: {
+            ng_val y = ng_pop(g), x = ng_pop(g);
+            ng_push(g, ng_binary(g, op, x, y));
+            break;
+        }
+        case VM_NEG: case VM_NOT: case VM_MAX0: ng_push(g, ng_unary(g, op, ng_pop(g))); break;
+        case VM_LOADADD: case VM_LOADSUB: case VM_LOADMUL: case VM_LOADDIV: {
+            static const int base[] = {VM_ADD, VM_SUB, VM_MUL, VM_DIV};
+            ng_val x = ng_pop(g);
+            ng_push(g, ng_binary(g, base[op - VM_LOADADD], x, ng_load(g, ins->a)));
+            break;
+        }
+        case VM_CONSTMUL: case VM_CONSTDIV: case VM_CONSTADD: case VM_CONSTSUB: {
+            static const int base[] = {VM_MUL, VM_DIV, VM_ADD, VM_SUB};
+            ng_val x = ng_pop(g);
+            ng_push(g, ng_binary(g, base[op - VM_CONSTMUL], x, ng_known(g->m->consts[ins->a])));
+            break;
+        }
+        case VM_JMPF: {
+            ng_val c = ng_pop(g);
+            if (c.known) {
+                if (c.k == 0.0)
+                    pc = ins->a;
+            } else {
+                pc = ng_branch(g, pc - 1, c);
+            }
+            break;
+        }
+        case VM_JMP: pc = ins->a; break;
+        case VM_CALL: case VM_CALLS: case VM_CALLSE: {
+            ng_val args[256];
+            int n = ins->n, state = ins->a;
+            if (op == VM_CALLSE) {
+                const vm_ins *x = &code[pc++];
+                state = ins->a + g->ix[x->fn] * x->a;
+            }
+            for (int i = n - 1; i >= 0; i--)
+                args[i] = ng_pop(g);
+            ng_push(g, op == VM_CALL ? ng_call(g, ins->fn, args, n)
+                                     : ng_call_state(g, ins->fn, args, n, state));
+            break;
+        }
+        case VM_EXT: break;
+        case VM_LOOKUP: ng_push(g, ng_lookup(g, ins->a, ng_pop(g))); break;
+        case VM_LOOKUPE: ng_push(g, ng_lookup(g, ins->a + g->ix[ins->fn], ng_pop(g))); break;
+        case VM_LOOKUPD: {
+            ng_val i = ng_pop(g), x = ng_pop(g);
+            ng_push(g, ng_lookup_chosen(g, ins->a, ins->n, i, x, x, 0));
+            break;
+        }
+        case VM_GFAREA: {
+            ng_val to2 = ng_pop(g), from2 = ng_pop(g);
+            ng_push(g, ng_area(g, ins->a, from2, to2));
+            break;
+        }
+        case VM_GFAREAD: {
+            ng_val i = ng_pop(g), to2 = ng_pop(g), from2 = ng_pop(g);
+            ng_push(g, ng_lookup_chosen(g, ins->a, ins->n, i, from2, to2, 1));
+            break;
+        }
+        case VM_LOOP: {
+            const vm_loop *l = &tab->loops[ins->fn];
+            for (int r = 0; r <= l->n; r++)
+                g->ix[l->first + r] = 0;
+            break;
+        }
+        case VM_NEXT: {
+            const vm_loop *l = &tab->loops[ins->fn];
+            int *ix = g->ix + l->first;
+            int d = l->n - 1;
+            while (d >= 0 && ++ix[d] == l->size[d])
+                ix[d--] = 0;
+            if (d >= 0) {
+                ix[l->n]++;
+                pc = ins->a;
+            }
+            break;
+        }
+        case VM_LOADA: {
+            const vm_access *acc = &tab->access[ins->a];
+            ng_val dyn[VM_MAXDIMS];
+            if (acc->ndyn > VM_MAXDIMS) {
+                g->status = NT_UNSUPPORTED;
+                return;
+            }
+            for (int i = acc->ndyn - 1; i >= 0; i--)
+                dyn[i] = ng_pop(g);
+            ng_push(g, ng_access(g, acc, dyn));
+            break;
+        }
+        case VM_DIMIDX: ng_push(g, ng_known(g->ix[ins->fn] + 1)); break;
+        case VM_DUP: {
+            ng_val x = ng_pop(g);
+            ng_push(g, x);
+            ng_push(g, x);
+            break;
+        }
+        case VM_NOPS: g->status = NT_UNSUPPORTED; break;
+        }
+    }
+}
+
+/* ---- the setting up ---- */
+
+double nt_estimate(const sd_model *m, const vm_program *p)
+{
+    double mult[64] = {1}, total = 0;
+    int depth = 0;
+    for (int pc = 0; pc < p->n; pc++) {
+        const vm_ins *ins = &p->code[pc];
+        total += mult[depth];
+        if (ins->op == VM_LOOP && depth < 63) {
+            const vm_loop *l = &m->tables.loops[ins->fn];
+            double iters = 1;
+            for (int d = 0; d < l->n; d++)
+                iters *= l->size[d];
+            mult[depth + 1] = mult[depth] * iters;
+            depth++;
+        } else if (ins->op == VM_NEXT && depth > 0) {
+            depth--;
+        }
+    }
+    return total;
+}
+
+/* The largest value each loop register takes, plus one. */
+static void ng_register_sizes(const sd_model *m, int *size)
+{
+    for (int r = 0; r < m->nregs; r++)
+        size[r] = 1;
+    for (int i = 0; i < m->nloops; i++) {
+        const vm_loop *l = &m->tables.loops[i];
+        int iters = 1;
+        for (int d = 0; d < l->n; d++) {
+            if (l->size[d] > size[l->first + d])
+                size[l->first + d] = l->size[d];
+            iters *= l->size[d];
+        }
+        if (iters > size[l->first + l->n])
+            size[l->first + l->n] = iters;
+    }
+}
+
+static void ng_mark(unsigned char *set, int nslots, int from, int to)
+{
+    for (int s = from < 0 ? 0 : from; s < to && s < nslots; s++)
+        set[s] = 1;
+}
+
+/* Which slots are not constants of the run: the variables an evaluation computes (every
+ * element) and the stocks' derivatives, and, written outside the program too, the stocks,
+ * the PREVIOUS copies and block states. ng_store refuses a store anywhere else. */
+static void ng_mark_varying(ng_state *g, const int *regsize)
+{
+    const sd_model *m = g->m;
+    const vm_program *p = g->p;
+    int n = m->nslots;
+    ng_mark(g->special, n, m->stock_base, m->stock_base + m->nstocks);
+    for (int i = 0; i < m->ncommit; i++)
+        ng_mark(g->special, n, m->commit_dst[i], m->commit_dst[i] + 1);
+    for (int pc = 0; pc < p->n; pc++) {
+        const vm_ins *ins = &p->code[pc];
+        if (ins->op == VM_CALLS)
+            ng_mark(g->special, n, ins->a, ins->a + m->fns[ins->fn]->n_state);
+        else if (ins->op == VM_CALLSE && pc + 1 < p->n) {
+            const vm_ins *x = &p->code[pc + 1];
+            ng_mark(g->special, n, ins->a,
+                    ins->a + (regsize[x->fn] - 1) * x->a + m->fns[ins->fn]->n_state);
+        }
+    }
+    for (int k = 0; k < m->nflow_order; k++) {
+        const md_var *v = &m->vars[m->flow_order[k]];
+        if (v->slot >= 0)
+            ng_mark(g->varies, n, v->slot, v->slot + v->size);
+    }
+    ng_mark(g->varies, n, m->deriv_base, m->deriv_base + m->nstocks);
+    for (int s = 0; s < n; s++)
+        g->varies[s] |= g->special[s];
+}
+
+/* The dynamic slots as ranges [first, end). */
+static int ng_ranges(const unsigned char *dyn, int n, int **out)
+{
+    int count = 0;
+    for (int s = 0; s < n; s++)
+        if (dyn[s] && (s == 0 || !dyn[s - 1]))
+            count++;
+    int *r = malloc((size_t)(2 * count + 2) * sizeof(int));
+    if (!r)
+        return -1;
+    int k = 0;
+    for (int s = 0; s < n; s++)
+        if (dyn[s] && (s == 0 || !dyn[s - 1])) {
+            int e = s;
+            while (e < n && dyn[e])
+                e++;
+            r[k++] = s;
+            r[k++] = e;
+        }
+    *out = r;
+    return count;
+}
+
+enum { NG_COUNTED_POINTS = 32 }; /* tables up to this size find their segment by counting */
+
+/* 1 when the table's x values never decrease (what counting needs). */
+static int ng_sorted(const xm_gf *t)
+{
+    for (int i = 0; i + 1 < t->n; i++)
+        if (!(t->x[i] <= t->x[i + 1]))
+            return 0;
+    return 1;
+}
+
+/* The tables generated code interpolates: their points as static arrays gxN, gyN, and gN(v),
+ * which is gf_core_eval on them. Inside the x range of a small sorted table the segment
+ * x[i] <= v < x[i+1] is found by counting the points at or below v, without a division or a
+ * branch; there is one such i, so it is the one gf_core_segment finds. */
+static void ng_write_tables(const ng_state *g, FILE *f)
+{
+    int any = 0;
+    for (int k = 0; k < g->m->ngfs; k++)
+        any |= g->tables[k];
+    if (!any)
+        return;
+    fprintf(f, "%s\n\n", GF_CORE_TEXT);
+    for (int k = 0; k < g->m->ngfs; k++) {
+        if (!g->tables[k])
+            continue;
+        const xm_gf *t = g->m->gfs[k];
+        for (int c = 0; c < 2; c++) {
+            const double *p = c ? t->y : t->x;
+            fprintf(f, "static const double g%c%d[] = {", c ? 'y' : 'x', k);
+            for (int i = 0; i < t->n; i++) {
+                fputs(i ? ", " : "", f);
+                ng_literal(f, p[i]);
+            }
+            fputs(t->n > 0 ? "};\n" : "0};\n", f);
+        }
+        fprintf(f, "static inline double g%d(double v)\n{\n", k);
+        if (t->n >= 2 && t->n <= NG_COUNTED_POINTS && ng_sorted(t)) {
+            fputs("if (!(v >= ", f);
+            ng_literal(f, t->x[0]);
+            fputs(" && v < ", f);
+            ng_literal(f, t->x[t->n - 1]);
+            fprintf(f, ")) return gf_core_eval(gx%d, gy%d, %d, %d, v);\n", k, k, t->n,
+                    (int)t->type);
+            fputs("const int i = 0", f);
+            for (int i = 1; i <= t->n - 2; i++) {
+                fputs(" + (v >= ", f);
+                ng_literal(f, t->x[i]);
+                fputs(")", f);
+            }
+            fputs(";\n", f);
+            if (t->type == XM_GF_DISCRETE)
+                fprintf(f, "return gy%d[i];\n}\n", k);
+            else
+                fprintf(f, "return gf_core_line(gx%d, gy%d, i, i, v);\n}\n", k, k);
+        } else {
+            fprintf(f, "return gf_core_eval(gx%d, gy%d, %d, %d, v);\n}\n", k, k, t->n,
+                    (int)t->type);
+        }
+    }
+    fputs("\n", f);
+}
+
+static const char ng_preamble[] =
+    "/* Generated by SIMPLE (engine/native_gen.c): one model's per-evaluation program,\n"
+    " * specialised on one run's constants. Not to be edited; it is made again when needed. */\n"
+    "#include <math.h>\n";
+
+/* One attempt; omit: whether known stores move to the prologue. */
+static int ng_generate_once(const sd_model *m, const double *v, const bk_ctx *ctx, long max,
+                            int omit, nt_source *out)
+{
+    ng_state g = {0};
+    size_t n = (size_t)m->nslots + 1;
+    char *body = NULL, *pro = NULL;
+    size_t nbody = 0, npro = 0;
+    g.m = m;
+    g.p = &m->flow_prog;
+    g.v = v;
+    g.ctx = ctx;
+    g.max = max;
+    g.omit_constant_stores = omit;
+    g.stack = calloc((size_t)m->flow_prog.max_stack + 8, sizeof *g.stack);
+    g.ix = calloc((size_t)m->nregs + 1, sizeof *g.ix);
+    int *regsize = calloc((size_t)m->nregs + 1, sizeof *regsize);
+    g.fwd = calloc(n, sizeof *g.fwd);
+    g.tables = calloc((size_t)m->ngfs + 1, 1);
+    unsigned char *flags = calloc(6 * n, 1);
+    g.out = open_memstream(&body, &nbody);
+    g.pro = open_memstream(&pro, &npro);
+    if (!g.stack || !g.ix || !regsize || !g.fwd || !g.tables || !flags || !g.out || !g.pro) {
+        g.status = NT_UNSUPPORTED;
+        goto done;
+    }
+    g.has_fwd = flags;
+    g.varies = flags + n;
+    g.special = flags + 2 * n;
+    g.dyn = flags + 3 * n;
+    g.konst = flags + 4 * n;
+    g.stores = flags + 5 * n;
+    ng_register_sizes(m, regsize);
+    ng_mark_varying(&g, regsize);
+    ng_run(&g, 0, m->flow_prog.n);
+    if (g.status == NT_OK && g.sp != 0)
+        g.status = NT_UNSUPPORTED;
+    for (int s = 0; s < m->nslots && g.status == NT_OK; s++)
+        if (g.konst[s] && g.stores[s] > 1)
+            g.status = NT_UNSUPPORTED; /* stored more than once: every store must stay */
+done:
+    if (g.out)
+        fclose(g.out);
+    if (g.pro)
+        fclose(g.pro);
+    if (g.status == NT_OK) {
+        FILE *f = open_memstream(&out->text, &out->size);
+        if (!f) {
+            g.status = NT_UNSUPPORTED;
+        } else {
+            fputs(ng_preamble, f);
+            fprintf(f, "%s\n", NT_TEXT);
+            ng_write_tables(&g, f);
+            fputs("void simple_constants(double *v);\n"
+                  "void simple_eval(double *v, double time, const nt_env *e);\n\n", f);
+            fprintf(f, "void simple_constants(double *v)\n{\n%s}\n\n", pro ? pro : "");
+            fputs("void simple_eval(double *v, double time, const nt_env *e)\n{\n"
+                  "(void)time; (void)e;\n", f);
+            fputs(body ? body : "", f);
+            fputs("}\n", f);
+            if (fclose(f) != 0) /* out of memory while writing */
+                g.status = NT_UNSUPPORTED;
+            out->instructions = g.count;
+            out->ndyn_ranges = ng_ranges(g.dyn, m->nslots, &out->dyn_ranges);
+            if (out->ndyn_ranges < 0)
+                g.status = NT_UNSUPPORTED;
+        }
+    }
+    free(body);
+    free(pro);
+    free(g.stack);
+    free(g.ix);
+    free(regsize);
+    free(g.fwd);
+    free(g.tables);
+    free(flags);
+    free(g.undo);
+    free(g.inner);
+    return g.status;
+}
+
+int nt_generate(const sd_model *m, const double *v, const bk_ctx *ctx, long max_instructions,
+                nt_source *out)
+{
+    memset(out, 0, sizeof *out);
+    int rc = ng_generate_once(m, v, ctx, max_instructions, 1, out);
+    if (rc == NT_UNSUPPORTED) {
+        /* perhaps only the prologue's rule failed (a slot stored twice): try without it */
+        nt_source_free(out);
+        rc = ng_generate_once(m, v, ctx, max_instructions, 0, out);
+    }
+    if (rc != NT_OK)
+        nt_source_free(out);
+    return rc;
+}
+
+void nt_source_free(nt_source *src)
+{
+    free(src->text);
+    free(src->dyn_ranges);
+    memset(src, 0, sizeof *src);
+}
