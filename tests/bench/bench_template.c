@@ -28,14 +28,15 @@ static int keep_last(void *user, double time, const double *values, int n)
     return 0;
 }
 
-static double run_case(sd_model *m, int mounts, double *last_acc)
+static double run_case(sd_model *m, int mounts, double stop, double *last_acc)
 {
     sd_diags *d = sd_diags_new();
     sd_sim_options o;
     sd_sim_options_default(&o);
     o.method = SD_RK2;
     o.dt = 1e-4;
-    o.stop = 2;
+    o.stop = stop;
+    o.native = getenv("XOFF") ? SD_NATIVE_OFF : SD_NATIVE_ON;
     o.saveper = 2; /* two rows: the run, not the writing, is timed */
     sd_sim *s = sd_sim_new(m, &o, d);
     for (int i = 1; s && i <= 22; i++) {
@@ -60,7 +61,16 @@ static double run_case(sd_model *m, int mounts, double *last_acc)
 
 int main(int argc, char **argv)
 {
-    const char *path = argc > 1 ? argv[1] : "models/simple/simple.xmile";
+    const char *path = "models/simple/simple.xmile";
+    int repeats = 3;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "-r") == 0 && i + 1 < argc)
+            repeats = atoi(argv[++i]);
+        else
+            path = argv[i];
+    }
+    if (repeats < 1)
+        repeats = 1;
     sd_diags *d = sd_diags_new();
     sd_model *m = NULL;
     double t0 = now();
@@ -72,12 +82,19 @@ int main(int argc, char **argv)
     printf("template %s: compile %.3f s, %d stocks\n", path, compile, sd_model_stock_count(m));
     const int cases[] = {6, 22};
     for (int k = 0; k < 2; k++) {
-        double last;
-        double t = run_case(m, cases[k], &last);
-        if (t < 0)
-            return 1;
-        printf("template mounts=%d run_s=%.4f steps_per_s=%.4g final_cg_acc_z_g=%.6f\n", cases[k],
-               t, 20000.0 / t, last);
+        double last, t = -1;
+        for (int r = 0; r < repeats; r++) {
+            double tr = run_case(m, cases[k], 2.0, &last);
+            if (tr < 0)
+                return 1;
+            if (t < 0 || tr < t)
+                t = tr;
+        }
+        /* what a run costs before its first step: initial values, the equilibrium solve, and
+         * making (here: finding in the cache) and loading the native code */
+        double setup = run_case(m, cases[k], 0.0, &(double){0});
+        printf("template mounts=%d run_s=%.4f steps_per_s=%.4g final_cg_acc_z_g=%.6f "
+               "setup_s=%.4f\n", cases[k], t, 20000.0 / t, last, setup);
     }
     sd_model_free(m);
     sd_diags_free(d);
