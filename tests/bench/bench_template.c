@@ -36,7 +36,7 @@ static double run_case(sd_model *m, int mounts, double stop, double *last_acc)
     o.method = SD_RK2;
     o.dt = 1e-4;
     o.stop = stop;
-    o.native = getenv("XOFF") ? SD_NATIVE_OFF : SD_NATIVE_ON;
+    o.native = SD_NATIVE_ON; /* AUTO would too for 2 s, not for the 0 s setup run */
     o.saveper = 2; /* two rows: the run, not the writing, is timed */
     sd_sim *s = sd_sim_new(m, &o, d);
     for (int i = 1; s && i <= 22; i++) {
