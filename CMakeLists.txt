@@ -76,7 +76,9 @@ if(CMOCKA_FOUND)
       SIMPLE_BINARY="$<TARGET_FILE:simple>"
       SIMPLE_CONFORMANCE_DIR="${SIMPLE_CONFORMANCE_DIR}")
     add_test(NAME ${name} COMMAND ${name})
-    set_tests_properties(${name} PROPERTIES ENVIRONMENT "SIMPLE_BINARY=$<TARGET_FILE:simple>")
+    # compiled native code goes to the build folder, never to the user's cache
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT
+      "SIMPLE_BINARY=$<TARGET_FILE:simple>;SIMPLE_CACHE_DIR=${CMAKE_BINARY_DIR}/native-cache")
   endforeach()
 else()
   message(WARNING "cmocka not found: tests are not built (tools/setup installs libcmocka-dev)")

@@ -12,12 +12,92 @@
 #include "native.h"
 
 #include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "gf.h"
 #include "gf_core.h"
+
+/* ---- text ---- */
+
+/* A growing text; `failed` once memory ran out (the text is then incomplete). */
+typedef struct {
+    char *p;      /* the text, NUL-terminated */
+    size_t n;     /* its length */
+    size_t cap;   /* bytes allocated */
+    int failed;   /* out of memory */
+} ng_buf;
+
+static int ng_reserve(ng_buf *b, size_t more)
+{
+    if (b->failed)
+        return 0;
+    if (b->n + more + 1 <= b->cap)
+        return 1;
+    size_t cap = b->cap ? b->cap : 4096;
+    while (cap < b->n + more + 1)
+        cap *= 2;
+    char *p = realloc(b->p, cap);
+    if (!p) {
+        b->failed = 1;
+        return 0;
+    }
+    b->p = p;
+    b->cap = cap;
+    return 1;
+}
+
+static void ng_putn(ng_buf *b, const char *s, size_t n)
+{
+    if (!ng_reserve(b, n))
+        return;
+    memcpy(b->p + b->n, s, n);
+    b->n += n;
+    b->p[b->n] = '\0';
+}
+
+static void ng_puts(ng_buf *b, const char *s) { ng_putn(b, s, strlen(s)); }
+
+static void ng_printf(ng_buf *b, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+static void ng_printf(ng_buf *b, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    if (n < 0 || !ng_reserve(b, (size_t)n)) {
+        b->failed = 1;
+        return;
+    }
+    va_start(ap, fmt);
+    vsnprintf(b->p + b->n, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    b->n += (size_t)n;
+}
+
+/* prefix, then the decimal digits of i (the hot path: names of temporaries and slots) */
+static void ng_name(ng_buf *b, const char *prefix, long i)
+{
+    char tmp[32];
+    int k = (int)sizeof tmp;
+    int neg = i < 0;
+    unsigned long u = neg ? 0ul - (unsigned long)i : (unsigned long)i;
+    do {
+        tmp[--k] = (char)('0' + u % 10);
+        u /= 10;
+    } while (u);
+    if (neg)
+        tmp[--k] = '-';
+    ng_puts(b, prefix);
+    ng_putn(b, tmp + k, sizeof tmp - (size_t)k);
+}
 
 /* A value of the symbolic stack. */
 typedef struct {
@@ -39,8 +119,8 @@ typedef struct {
     const vm_program *p;        /* its per-evaluation program */
     const double *v;            /* the run's values after the initial ones */
     const bk_ctx *ctx;          /* for folding builtins (dt, start, stop) */
-    FILE *out;                  /* the evaluation's body */
-    FILE *pro;                  /* the constants' stores */
+    ng_buf out;                 /* the evaluation's body */
+    ng_buf pro;                 /* the constants' stores */
     ng_val *stack;              /* symbolic stack */
     int sp;
     int *ix;                    /* loop registers, concrete */
@@ -66,35 +146,61 @@ typedef struct {
 
 /* ---- output ---- */
 
-/* A number as a C literal that reads back exactly. */
-static void ng_literal(FILE *out, double x)
+/* A number as a C literal that reads back exactly: a hexadecimal float, 0x1.<52 bits>p<e>,
+ * written here rather than by printf's %a because generated files are big. */
+static void ng_literal(ng_buf *b, double x)
 {
-    if (isnan(x))
-        fputs("NAN", out);
-    else if (isinf(x))
-        fputs(x > 0 ? "INFINITY" : "(-INFINITY)", out);
-    else if (x < 0 || (x == 0 && signbit(x)))
-        fprintf(out, "(%a)", x);
-    else
-        fprintf(out, "%a", x);
+    static const char hex[] = "0123456789abcdef";
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    int neg = (int)(bits >> 63), e = (int)((bits >> 52) & 0x7ff);
+    uint64_t mant = bits & ((1ull << 52) - 1);
+    if (e == 0x7ff) {
+        ng_puts(b, mant ? "NAN" : neg ? "(-INFINITY)" : "INFINITY");
+        return;
+    }
+    char tmp[48];
+    int k = 0;
+    if (neg)
+        tmp[k++] = '(', tmp[k++] = '-';
+    tmp[k++] = '0';
+    tmp[k++] = 'x';
+    tmp[k++] = e ? '1' : '0';
+    int exp2 = e ? e - 1023 : (mant ? -1022 : 0);
+    if (mant) {
+        tmp[k++] = '.';
+        for (int shift = 48; shift >= 0 && (mant & ((1ull << (shift + 4)) - 1)); shift -= 4)
+            tmp[k++] = hex[(mant >> shift) & 0xf];
+    }
+    tmp[k++] = 'p';
+    tmp[k++] = exp2 < 0 ? '-' : '+';
+    int ae = exp2 < 0 ? -exp2 : exp2, d = 1000;
+    while (d > 1 && ae < d)
+        d /= 10;
+    for (; d > 0; d /= 10)
+        tmp[k++] = (char)('0' + ae / d % 10);
+    if (neg)
+        tmp[k++] = ')';
+    ng_putn(b, tmp, (size_t)k);
 }
 
 /* A value as an operand; the temporary -1 stands for the parameter `time`. */
-static void ng_operand(FILE *out, ng_val x)
+static void ng_operand(ng_buf *out, ng_val x)
 {
     if (x.known)
         ng_literal(out, x.k);
     else if (x.t < 0)
-        fputs("time", out);
+        ng_puts(out, "time");
     else
-        fprintf(out, "t%d", x.t);
+        ng_name(out, "t", x.t);
 }
 
 /* Starts "const double tN = " and returns N. */
 static int ng_new_temp(ng_state *g)
 {
     int t = g->ntemps++;
-    fprintf(g->out, "const double t%d = ", t);
+    ng_name(&g->out, "const double t", t);
+    ng_puts(&g->out, " = ");
     return t;
 }
 
@@ -170,7 +276,8 @@ static ng_val ng_load(ng_state *g, int slot)
     if (!g->varies[slot])
         return ng_known(g->v[slot]);
     int t = ng_new_temp(g);
-    fprintf(g->out, "v[%d];\n", slot);
+    ng_name(&g->out, "v[", slot);
+    ng_puts(&g->out, "];\n");
     ng_val x = ng_temp(t);
     ng_set_fwd(g, slot, x);
     return x;
@@ -188,14 +295,16 @@ static void ng_store(ng_state *g, int slot, ng_val x)
         g->stores[slot]++;
     if (x.known && g->depth == 0 && g->omit_constant_stores && !g->special[slot]) {
         /* the same number at every evaluation: stored once, before the run's first */
-        fprintf(g->pro, "v[%d] = ", slot);
-        ng_literal(g->pro, x.k);
-        fputs(";\n", g->pro);
+        ng_name(&g->pro, "v[", slot);
+        ng_puts(&g->pro, "] = ");
+        ng_literal(&g->pro, x.k);
+        ng_puts(&g->pro, ";\n");
         g->konst[slot] = 1;
     } else {
-        fprintf(g->out, "v[%d] = ", slot);
-        ng_operand(g->out, x);
-        fputs(";\n", g->out);
+        ng_name(&g->out, "v[", slot);
+        ng_puts(&g->out, "] = ");
+        ng_operand(&g->out, x);
+        ng_puts(&g->out, ";\n");
         g->dyn[slot] = 1;
     }
     if (g->depth > 0) {
@@ -217,11 +326,11 @@ static void ng_store(ng_state *g, int slot, ng_val x)
 /* ---- operations ---- */
 
 /* The C form of a VM operation on x (and y), as the VM computes it (vm.c). */
-static void ng_write_op(FILE *out, int op, ng_val x, ng_val y)
+static void ng_write_op(ng_buf *out, int op, ng_val x, ng_val y)
 {
 #define X ng_operand(out, x)
 #define Y ng_operand(out, y)
-#define S(s) fputs(s, out)
+#define S(s) ng_puts(out, s)
     switch (op) {
     case VM_ADD: X; S(" + "); Y; break;
     case VM_SUB: X; S(" - "); Y; break;
@@ -258,8 +367,8 @@ static ng_val ng_binary(ng_state *g, int op, ng_val x, ng_val y)
     if (x.known && y.known)
         return ng_known(vm_binary((vm_opcode)op, x.k, y.k));
     int t = ng_new_temp(g);
-    ng_write_op(g->out, op, x, y);
-    fputs(";\n", g->out);
+    ng_write_op(&g->out, op, x, y);
+    ng_puts(&g->out, ";\n");
     return ng_temp(t);
 }
 
@@ -268,8 +377,8 @@ static ng_val ng_unary(ng_state *g, int op, ng_val x)
     if (x.known)
         return ng_known(vm_unary((vm_opcode)op, x.k));
     int t = ng_new_temp(g);
-    ng_write_op(g->out, op, x, x);
-    fputs(";\n", g->out);
+    ng_write_op(&g->out, op, x, x);
+    ng_puts(&g->out, ";\n");
     return ng_temp(t);
 }
 
@@ -278,16 +387,16 @@ static ng_val ng_unary(ng_state *g, int op, ng_val x)
 static const char *ng_args(ng_state *g, const ng_val *args, int n)
 {
     if (n == 0) {
-        fputs("{ ", g->out);
+        ng_puts(&g->out, "{ ");
         return "(const double *)0";
     }
-    fputs("{ const double a_[] = {", g->out);
+    ng_puts(&g->out, "{ const double a_[] = {");
     for (int i = 0; i < n; i++) {
         if (i)
-            fputs(", ", g->out);
-        ng_operand(g->out, args[i]);
+            ng_puts(&g->out, ", ");
+        ng_operand(&g->out, args[i]);
     }
-    fputs("}; ", g->out);
+    ng_puts(&g->out, "}; ");
     return "a_";
 }
 
@@ -307,15 +416,15 @@ static ng_val ng_call(ng_state *g, int fn, const ng_val *args, int n)
         return ng_temp(-1); /* the parameter `time` (ng_operand) */
     if (b->native && n == 1) {
         int t = ng_new_temp(g);
-        fprintf(g->out, "%s(", b->native);
-        ng_operand(g->out, args[0]);
-        fputs(");\n", g->out);
+        ng_printf(&g->out, "%s(", b->native);
+        ng_operand(&g->out, args[0]);
+        ng_puts(&g->out, ");\n");
         return ng_temp(t);
     }
     int t = g->ntemps++;
-    fprintf(g->out, "double t%d; ", t);
+    ng_printf(&g->out, "double t%d; ", t);
     const char *name = ng_args(g, args, n);
-    fprintf(g->out, "t%d = e->call(e->sim, %d, %s, %d); }\n", t, fn, name, n);
+    ng_printf(&g->out, "t%d = e->call(e->sim, %d, %s, %d); }\n", t, fn, name, n);
     return ng_temp(t);
 }
 
@@ -326,9 +435,9 @@ static ng_val ng_call_state(ng_state *g, int fn, const ng_val *args, int n, int 
     if (!ng_slot_ok(g, state) || !ng_slot_ok(g, state + (b->n_state > 0 ? b->n_state : 1) - 1))
         return ng_known(0);
     int t = g->ntemps++;
-    fprintf(g->out, "double t%d; ", t);
+    ng_printf(&g->out, "double t%d; ", t);
     const char *name = ng_args(g, args, n);
-    fprintf(g->out, "t%d = e->call_state(e->sim, %d, %s, %d, v + %d); }\n", t, fn, name, n,
+    ng_printf(&g->out, "t%d = e->call_state(e->sim, %d, %s, %d, v + %d); }\n", t, fn, name, n,
             state);
     for (int i = 0; i < b->n_state; i++) /* the block may have changed them */
         if (g->has_fwd[state + i])
@@ -348,9 +457,9 @@ static ng_val ng_lookup(ng_state *g, int gf, ng_val x)
     /* the table's points go into the file (ng_write_tables), interpolated by gf_core.h */
     g->tables[gf] = 1;
     int t = ng_new_temp(g);
-    fprintf(g->out, "g%d(", gf);
-    ng_operand(g->out, x);
-    fputs(");\n", g->out);
+    ng_printf(&g->out, "g%d(", gf);
+    ng_operand(&g->out, x);
+    ng_puts(&g->out, ");\n");
     return ng_temp(t);
 }
 
@@ -363,11 +472,11 @@ static ng_val ng_area(ng_state *g, int gf, ng_val from, ng_val to)
     if (from.known && to.known)
         return ng_known(gf_area(g->m->gfs[gf], from.k, to.k));
     int t = ng_new_temp(g);
-    fprintf(g->out, "e->area(e->sim, %d, ", gf);
-    ng_operand(g->out, from);
-    fputs(", ", g->out);
-    ng_operand(g->out, to);
-    fputs(");\n", g->out);
+    ng_printf(&g->out, "e->area(e->sim, %d, ", gf);
+    ng_operand(&g->out, from);
+    ng_puts(&g->out, ", ");
+    ng_operand(&g->out, to);
+    ng_puts(&g->out, ");\n");
     return ng_temp(t);
 }
 
@@ -387,21 +496,21 @@ static ng_val ng_lookup_chosen(ng_state *g, int gf, int n, ng_val i, ng_val x, n
         return ng_known(0);
     }
     int t = g->ntemps++;
-    fprintf(g->out, "double t%d; { const double f_ = floor(", t);
-    ng_operand(g->out, i);
-    fprintf(g->out, "); t%d = (f_ >= 0 && f_ < %d) ? ", t, n);
+    ng_printf(&g->out, "double t%d; { const double f_ = floor(", t);
+    ng_operand(&g->out, i);
+    ng_printf(&g->out, "); t%d = (f_ >= 0 && f_ < %d) ? ", t, n);
     if (area) {
-        fprintf(g->out, "e->area(e->sim, %d + (int)f_, ", gf);
-        ng_operand(g->out, x);
-        fputs(", ", g->out);
-        ng_operand(g->out, to);
+        ng_printf(&g->out, "e->area(e->sim, %d + (int)f_, ", gf);
+        ng_operand(&g->out, x);
+        ng_puts(&g->out, ", ");
+        ng_operand(&g->out, to);
     } else {
-        fprintf(g->out, "e->lookup(e->sim, %d + (int)f_, ", gf);
-        ng_operand(g->out, x);
+        ng_printf(&g->out, "e->lookup(e->sim, %d + (int)f_, ", gf);
+        ng_operand(&g->out, x);
     }
-    fputs(") : ", g->out);
-    ng_literal(g->out, invalid);
-    fputs("; }\n", g->out);
+    ng_puts(&g->out, ") : ");
+    ng_literal(&g->out, invalid);
+    ng_puts(&g->out, "; }\n");
     return ng_temp(t);
 }
 
@@ -437,7 +546,7 @@ static ng_val ng_access(ng_state *g, const vm_access *acc, const ng_val *dyn)
         return ng_load(g, addr);
     /* subscripts known only when the model runs: computed, checked, read from memory */
     int r = g->ntemps++;
-    fprintf(g->out, "double t%d; { int ok_ = 1, a_ = %d; ", r, addr);
+    ng_printf(&g->out, "double t%d; { int ok_ = 1, a_ = %d; ", r, addr);
     k = 0;
     for (int i = 0; i < acc->n; i++) {
         const vm_term *t = &terms[i];
@@ -446,13 +555,13 @@ static ng_val ng_access(ng_state *g, const vm_access *acc, const ng_val *dyn)
         ng_val d = dyn[k++];
         if (d.known)
             continue;
-        fprintf(g->out, "{ const double x_ = floor(t%d) - 1; if (x_ >= 0 && x_ < %d) a_ += "
+        ng_printf(&g->out, "{ const double x_ = floor(t%d) - 1; if (x_ >= 0 && x_ < %d) a_ += "
                         "(int)x_ * %d; else ok_ = 0; } ",
                 d.t, t->size, t->stride);
     }
-    fprintf(g->out, "t%d = ok_ ? v[a_] : ", r);
-    ng_literal(g->out, invalid);
-    fputs("; }\n", g->out);
+    ng_printf(&g->out, "t%d = ok_ ? v[a_] : ", r);
+    ng_literal(&g->out, invalid);
+    ng_puts(&g->out, "; }\n");
     return ng_temp(r);
 }
 
@@ -473,26 +582,26 @@ static int ng_branch(ng_state *g, int pc, ng_val c)
     }
     int E = code[L - 1].a;
     int r = g->ntemps++;
-    fprintf(g->out, "double t%d;\nif (", r);
-    ng_operand(g->out, c);
-    fputs(" != 0.0) {\n", g->out);
+    ng_printf(&g->out, "double t%d;\nif (", r);
+    ng_operand(&g->out, c);
+    ng_puts(&g->out, " != 0.0) {\n");
     int sp = g->sp, mark = g->nundo, inner = g->ninner;
     g->depth++;
     ng_run(g, pc + 1, L - 1);
     if (g->sp != sp + 1)
         g->status = NT_UNSUPPORTED;
     ng_val a = ng_pop(g);
-    fprintf(g->out, "t%d = ", r);
-    ng_operand(g->out, a);
-    fputs(";\n} else {\n", g->out);
+    ng_printf(&g->out, "t%d = ", r);
+    ng_operand(&g->out, a);
+    ng_puts(&g->out, ";\n} else {\n");
     ng_undo_to(g, mark);
     ng_run(g, L, E);
     if (g->sp != sp + 1)
         g->status = NT_UNSUPPORTED;
     ng_val b = ng_pop(g);
-    fprintf(g->out, "t%d = ", r);
-    ng_operand(g->out, b);
-    fputs(";\n}\n", g->out);
+    ng_printf(&g->out, "t%d = ", r);
+    ng_operand(&g->out, b);
+    ng_puts(&g->out, ";\n}\n");
     ng_undo_to(g, mark);
     /* a slot stored in an arm holds whichever arm ran: read it from memory from now on */
     for (int i = inner; i < g->ninner; i++)
@@ -743,52 +852,52 @@ static int ng_sorted(const xm_gf *t)
  * which is gf_core_eval on them. Inside the x range of a small sorted table the segment
  * x[i] <= v < x[i+1] is found by counting the points at or below v, without a division or a
  * branch; there is one such i, so it is the one gf_core_segment finds. */
-static void ng_write_tables(const ng_state *g, FILE *f)
+static void ng_write_tables(const ng_state *g, ng_buf *f)
 {
     int any = 0;
     for (int k = 0; k < g->m->ngfs; k++)
         any |= g->tables[k];
     if (!any)
         return;
-    fprintf(f, "%s\n\n", GF_CORE_TEXT);
+    ng_printf(f, "%s\n\n", GF_CORE_TEXT);
     for (int k = 0; k < g->m->ngfs; k++) {
         if (!g->tables[k])
             continue;
         const xm_gf *t = g->m->gfs[k];
         for (int c = 0; c < 2; c++) {
             const double *p = c ? t->y : t->x;
-            fprintf(f, "static const double g%c%d[] = {", c ? 'y' : 'x', k);
+            ng_printf(f, "static const double g%c%d[] = {", c ? 'y' : 'x', k);
             for (int i = 0; i < t->n; i++) {
-                fputs(i ? ", " : "", f);
+                ng_puts(f, i ? ", " : "");
                 ng_literal(f, p[i]);
             }
-            fputs(t->n > 0 ? "};\n" : "0};\n", f);
+            ng_puts(f, t->n > 0 ? "};\n" : "0};\n");
         }
-        fprintf(f, "static inline double g%d(double v)\n{\n", k);
+        ng_printf(f, "static inline double g%d(double v)\n{\n", k);
         if (t->n >= 2 && t->n <= NG_COUNTED_POINTS && ng_sorted(t)) {
-            fputs("if (!(v >= ", f);
+            ng_puts(f, "if (!(v >= ");
             ng_literal(f, t->x[0]);
-            fputs(" && v < ", f);
+            ng_puts(f, " && v < ");
             ng_literal(f, t->x[t->n - 1]);
-            fprintf(f, ")) return gf_core_eval(gx%d, gy%d, %d, %d, v);\n", k, k, t->n,
+            ng_printf(f, ")) return gf_core_eval(gx%d, gy%d, %d, %d, v);\n", k, k, t->n,
                     (int)t->type);
-            fputs("const int i = 0", f);
+            ng_puts(f, "const int i = 0");
             for (int i = 1; i <= t->n - 2; i++) {
-                fputs(" + (v >= ", f);
+                ng_puts(f, " + (v >= ");
                 ng_literal(f, t->x[i]);
-                fputs(")", f);
+                ng_puts(f, ")");
             }
-            fputs(";\n", f);
+            ng_puts(f, ";\n");
             if (t->type == XM_GF_DISCRETE)
-                fprintf(f, "return gy%d[i];\n}\n", k);
+                ng_printf(f, "return gy%d[i];\n}\n", k);
             else
-                fprintf(f, "return gf_core_line(gx%d, gy%d, i, i, v);\n}\n", k, k);
+                ng_printf(f, "return gf_core_line(gx%d, gy%d, i, i, v);\n}\n", k, k);
         } else {
-            fprintf(f, "return gf_core_eval(gx%d, gy%d, %d, %d, v);\n}\n", k, k, t->n,
+            ng_printf(f, "return gf_core_eval(gx%d, gy%d, %d, %d, v);\n}\n", k, k, t->n,
                     (int)t->type);
         }
     }
-    fputs("\n", f);
+    ng_puts(f, "\n");
 }
 
 static const char ng_preamble[] =
@@ -802,8 +911,6 @@ static int ng_generate_once(const sd_model *m, const double *v, const bk_ctx *ct
 {
     ng_state g = {0};
     size_t n = (size_t)m->nslots + 1;
-    char *body = NULL, *pro = NULL;
-    size_t nbody = 0, npro = 0;
     g.m = m;
     g.p = &m->flow_prog;
     g.v = v;
@@ -816,9 +923,8 @@ static int ng_generate_once(const sd_model *m, const double *v, const bk_ctx *ct
     g.fwd = calloc(n, sizeof *g.fwd);
     g.tables = calloc((size_t)m->ngfs + 1, 1);
     unsigned char *flags = calloc(6 * n, 1);
-    g.out = open_memstream(&body, &nbody);
-    g.pro = open_memstream(&pro, &npro);
-    if (!g.stack || !g.ix || !regsize || !g.fwd || !g.tables || !flags || !g.out || !g.pro) {
+    ng_buf file = {0};
+    if (!g.stack || !g.ix || !regsize || !g.fwd || !g.tables || !flags) {
         g.status = NT_UNSUPPORTED;
         goto done;
     }
@@ -836,36 +942,34 @@ static int ng_generate_once(const sd_model *m, const double *v, const bk_ctx *ct
     for (int s = 0; s < m->nslots && g.status == NT_OK; s++)
         if (g.konst[s] && g.stores[s] > 1)
             g.status = NT_UNSUPPORTED; /* stored more than once: every store must stay */
-done:
-    if (g.out)
-        fclose(g.out);
-    if (g.pro)
-        fclose(g.pro);
-    if (g.status == NT_OK) {
-        FILE *f = open_memstream(&out->text, &out->size);
-        if (!f) {
-            g.status = NT_UNSUPPORTED;
-        } else {
-            fputs(ng_preamble, f);
-            fprintf(f, "%s\n", NT_TEXT);
-            ng_write_tables(&g, f);
-            fputs("void simple_constants(double *v);\n"
-                  "void simple_eval(double *v, double time, const nt_env *e);\n\n", f);
-            fprintf(f, "void simple_constants(double *v)\n{\n%s}\n\n", pro ? pro : "");
-            fputs("void simple_eval(double *v, double time, const nt_env *e)\n{\n"
-                  "(void)time; (void)e;\n", f);
-            fputs(body ? body : "", f);
-            fputs("}\n", f);
-            if (fclose(f) != 0) /* out of memory while writing */
-                g.status = NT_UNSUPPORTED;
-            out->instructions = g.count;
-            out->ndyn_ranges = ng_ranges(g.dyn, m->nslots, &out->dyn_ranges);
-            if (out->ndyn_ranges < 0)
-                g.status = NT_UNSUPPORTED;
-        }
+    if (g.status != NT_OK)
+        goto done;
+    ng_puts(&file, ng_preamble);
+    ng_printf(&file, "%s\n", NT_TEXT);
+    ng_write_tables(&g, &file);
+    ng_puts(&file, "void simple_constants(double *v);\n"
+                   "void simple_eval(double *v, double time, const nt_env *e);\n\n"
+                   "void simple_constants(double *v)\n{\n");
+    ng_putn(&file, g.pro.p ? g.pro.p : "", g.pro.n);
+    ng_puts(&file, "}\n\nvoid simple_eval(double *v, double time, const nt_env *e)\n{\n"
+                   "(void)time; (void)e;\n");
+    ng_putn(&file, g.out.p ? g.out.p : "", g.out.n);
+    ng_puts(&file, "}\n");
+    if (file.failed || g.out.failed || g.pro.failed) {
+        g.status = NT_UNSUPPORTED; /* out of memory */
+        goto done;
     }
-    free(body);
-    free(pro);
+    out->text = file.p;
+    out->size = file.n;
+    file.p = NULL;
+    out->instructions = g.count;
+    out->ndyn_ranges = ng_ranges(g.dyn, m->nslots, &out->dyn_ranges);
+    if (out->ndyn_ranges < 0)
+        g.status = NT_UNSUPPORTED;
+done:
+    free(file.p);
+    free(g.out.p);
+    free(g.pro.p);
     free(g.stack);
     free(g.ix);
     free(regsize);

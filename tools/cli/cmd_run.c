@@ -14,6 +14,7 @@ static const char run_help[] =
     "                  [--method euler|rk2|rk2-heun|rk4|rk45|cvode|cvode-adams]\n"
     "                  [--rtol R] [--atol A]\n"
     "                  [--seed N] [--mount TYPE=PART]... [--mount-path DIRS]\n"
+    "                  [--native auto|on|off]\n"
     "\n"
     "Simulates MODEL (.xmile, .stmx, .itmx) and writes one row per save step.\n"
     "  -o OUT          output file: .csv (comma) or .tsv/.tab (tab); default MODEL's name\n"
@@ -34,6 +35,11 @@ static const char run_help[] =
     "                  as well win over it (simple mounts --help)\n"
     "  --mount-path DIRS  folders or .mnt files searched for parts first (colon-separated),\n"
     "                  before $SIMPLE_MOUNT_PATH and the shipped mountlib/\n"
+    "  --native M      compile the run to native code with the system's C compiler: auto\n"
+    "                  (default: when the run would take about a second or more to\n"
+    "                  interpret; $SIMPLE_NATIVE may say on or off instead), on, off. The\n"
+    "                  results are the same to the last bit; compiled code is kept in\n"
+    "                  $SIMPLE_CACHE_DIR, else ~/.cache/simple, for the next run\n"
     "Exit status: 0 done, 1 the run failed (NaN, solver), 2 bad model, data or usage.\n";
 
 typedef struct {
@@ -89,7 +95,7 @@ static int parse_args(int argc, char **argv, run_args *a, sd_diags *d)
         static const char *const with_value[] = {"-o", "--vars", "--set", "--gf", "--start",
                                                  "--stop", "--dt", "--saveper", "--method",
                                                  "--seed", "--rtol", "--atol", "--mount",
-                                                 "--mount-path"};
+                                                 "--mount-path", "--native"};
         int known = 0;
         for (size_t k = 0; k < sizeof with_value / sizeof with_value[0]; k++)
             if (strcmp(arg, with_value[k]) == 0)
@@ -117,7 +123,18 @@ static int parse_args(int argc, char **argv, run_args *a, sd_diags *d)
             a->mounts[a->nmounts++] = val;
         else if (strcmp(arg, "--mount-path") == 0)
             a->mount_path = val;
-        else if (strcmp(arg, "--method") == 0) {
+        else if (strcmp(arg, "--native") == 0) {
+            if (strcmp(val, "auto") == 0)
+                a->opt.native = SD_NATIVE_AUTO;
+            else if (strcmp(val, "on") == 0)
+                a->opt.native = SD_NATIVE_ON;
+            else if (strcmp(val, "off") == 0)
+                a->opt.native = SD_NATIVE_OFF;
+            else {
+                sd_diags_add(d, NULL, 0, 0, "run: --native takes auto, on or off, not '%s'", val);
+                return -1;
+            }
+        } else if (strcmp(arg, "--method") == 0) {
             a->opt.method = sd_method_parse(val);
             if (a->opt.method < 0) {
                 sd_diags_add(d, NULL, 0, 0,
