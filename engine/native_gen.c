@@ -362,10 +362,26 @@ static void ng_write_op(ng_buf *out, int op, ng_val x, ng_val y)
 #undef S
 }
 
+/* 1 when k is +0 (sign bit clear) or -0, as asked. */
+static int ng_is_zero(ng_val x, int negative)
+{
+    return x.known && x.k == 0.0 && (signbit(x.k) != 0) == negative;
+}
+
 static ng_val ng_binary(ng_state *g, int op, ng_val x, ng_val y)
 {
     if (x.known && y.known)
         return ng_known(vm_binary((vm_opcode)op, x.k, y.k));
+    /* identities that hold for every double, NaN, infinities and -0 included: x * 1, x / 1,
+     * x - (+0), x + (-0). (x + 0 is not one: -0 + 0 is +0; nor is x * 0.) */
+    if ((op == VM_MUL || op == VM_DIV) && y.known && y.k == 1.0)
+        return x;
+    if (op == VM_MUL && x.known && x.k == 1.0)
+        return y;
+    if ((op == VM_SUB && ng_is_zero(y, 0)) || (op == VM_ADD && ng_is_zero(y, 1)))
+        return x;
+    if (op == VM_ADD && ng_is_zero(x, 1))
+        return y;
     int t = ng_new_temp(g);
     ng_write_op(&g->out, op, x, y);
     ng_puts(&g->out, ";\n");
