@@ -2,11 +2,16 @@
  * model time at dt = 1e-4 with RK2 (its default case), with the default six mounts and with
  * all 22 active, and prints steps per second and the run time of each; tools/bench puts these
  * beside the same equations written by hand in C (bench_template_hand). Rows are not written:
- * only the run is timed. */
+ * only the run is timed, the whole of sd_sim_run: initial values, the equilibrium solve,
+ * native code (compiled into a fresh cache folder by the first run, which is timed apart,
+ * and found there by the others) and the steps. Usage: bench_template [-r repeats] [MODEL] */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+#include <dirent.h>
+#include <unistd.h>
 
 #include "simple.h"
 
@@ -59,6 +64,23 @@ static double run_case(sd_model *m, int mounts, double stop, double *last_acc)
     return t;
 }
 
+/* Deletes the bench's cache folder and the files in it. */
+static void remove_cache(const char *dir)
+{
+    DIR *dp = opendir(dir);
+    if (dp) {
+        struct dirent *e;
+        while ((e = readdir(dp)) != NULL) {
+            char path[4200];
+            if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0 &&
+                snprintf(path, sizeof path, "%s/%s", dir, e->d_name) < (int)sizeof path)
+                unlink(path);
+        }
+        closedir(dp);
+    }
+    rmdir(dir);
+}
+
 int main(int argc, char **argv)
 {
     const char *path = "models/simple/simple.xmile";
@@ -80,9 +102,18 @@ int main(int argc, char **argv)
     }
     double compile = now() - t0;
     printf("template %s: compile %.3f s, %d stocks\n", path, compile, sd_model_stock_count(m));
+    /* an empty cache of our own, so that the first run compiles */
+    char cache[] = "/tmp/simple-bench-XXXXXX";
+    if (!mkdtemp(cache) || setenv("SIMPLE_CACHE_DIR", cache, 1) != 0) {
+        fprintf(stderr, "bench_template: no temporary folder\n");
+        return 1;
+    }
     const int cases[] = {6, 22};
     for (int k = 0; k < 2; k++) {
         double last, t = -1;
+        double first = run_case(m, cases[k], 2.0, &last); /* compiles */
+        if (first < 0)
+            return 1;
         for (int r = 0; r < repeats; r++) {
             double tr = run_case(m, cases[k], 2.0, &last);
             if (tr < 0)
@@ -94,8 +125,9 @@ int main(int argc, char **argv)
          * making (here: finding in the cache) and loading the native code */
         double setup = run_case(m, cases[k], 0.0, &(double){0});
         printf("template mounts=%d run_s=%.4f steps_per_s=%.4g final_cg_acc_z_g=%.6f "
-               "setup_s=%.4f\n", cases[k], t, 20000.0 / t, last, setup);
+               "setup_s=%.4f first_run_s=%.4f\n", cases[k], t, 20000.0 / t, last, setup, first);
     }
+    remove_cache(cache);
     sd_model_free(m);
     sd_diags_free(d);
     return 0;
