@@ -514,9 +514,10 @@ int cmd_run(int argc, char **argv)
         sd_specs sp;
         sd_model_specs(m, &sp);
         int method = a.opt.method >= 0 ? a.opt.method : (int)sp.method;
-        printf("%s: %ld rows of %d variables, time %g to %g (%s) -> %s\n", a.model, sink.rows,
+        printf("%s: %ld rows of %d variables, time %g to %g (%s%s) -> %s\n", a.model, sink.rows,
                ncols, isnan(a.opt.start) ? sp.start : a.opt.start, sink.last_time,
-               sd_method_name((sd_method)method), out);
+               sd_method_name((sd_method)method),
+               sd_sim_native_used(s, NULL) ? ", native code" : "", out);
     }
 
 done:
