@@ -571,9 +571,10 @@ static ng_val ng_access(ng_state *g, const vm_access *acc, const ng_val *dyn)
         ng_val d = dyn[k++];
         if (d.known)
             continue;
-        ng_printf(&g->out, "{ const double x_ = floor(t%d) - 1; if (x_ >= 0 && x_ < %d) a_ += "
-                        "(int)x_ * %d; else ok_ = 0; } ",
-                d.t, t->size, t->stride);
+        ng_puts(&g->out, "{ const double x_ = floor(");
+        ng_operand(&g->out, d);
+        ng_printf(&g->out, ") - 1; if (x_ >= 0 && x_ < %d) a_ += (int)x_ * %d; else ok_ = 0; } ",
+                  t->size, t->stride);
     }
     ng_printf(&g->out, "t%d = ok_ ? v[a_] : ", r);
     ng_literal(&g->out, invalid);
