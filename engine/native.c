@@ -34,6 +34,8 @@ const char *nt_reason(int status)
     case NT_TOO_BIG: return "the unrolled program is too big to compile";
     case NT_UNSUPPORTED: return "the program has a shape the code generator does not handle";
     case NT_NO_COMPILER: return "no C compiler was found ($SIMPLE_CC or cc)";
+    case NT_NO_CACHE:
+        return "no cache folder could be made ($SIMPLE_CACHE_DIR, $XDG_CACHE_HOME or $HOME)";
     case NT_COMPILE_FAILED: return "the C compiler failed";
     case NT_LOAD_FAILED: return "the compiled code could not be loaded";
     default: return "unknown";
@@ -197,7 +199,7 @@ int nt_load(const nt_source *src, nt_code *code, char *log, size_t logsize)
     if (log && logsize)
         log[0] = '\0';
     if (nt_cache_dir(dir, sizeof dir) != 0)
-        return NT_LOAD_FAILED;
+        return NT_NO_CACHE;
     nt_hash(src->text, src->size, name);
     snprintf(base, sizeof base, "%s/%s", dir, name);
     snprintf(cpath, sizeof cpath, "%s.c", base);

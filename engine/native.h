@@ -54,6 +54,7 @@ enum {
     NT_TOO_BIG,
     NT_UNSUPPORTED,
     NT_NO_COMPILER,
+    NT_NO_CACHE,       /* no folder to keep compiled code in */
     NT_COMPILE_FAILED,
     NT_LOAD_FAILED,
 };
