@@ -1,7 +1,8 @@
 /* test_noalloc.c: the step loop never allocates. This test binary interposes malloc, calloc
  * and realloc (forwarding to glibc's own entry points) and counts calls made while
- * sd_sim_run steps a model with the fixed-step methods and rk45. CVODE is left out: SUNDIALS
- * allocates its own workspace when a run is set up. */
+ * sd_sim_run steps a model with the fixed-step methods and rk45, interpreted and as native
+ * code. CVODE is left out: SUNDIALS allocates its own workspace when a run is set up; so does
+ * native code (the generator's text), which is why its count starts at the first row. */
 #include "testutil.h"
 
 #include <stdlib.h>
@@ -50,12 +51,15 @@ static const char model[] =
     "<gf name=\"season\"><xscale min=\"0\" max=\"50\"/><ypts>1,0.8,1.2,0.9,1</ypts></gf>\n"
     "</variables></model></xmile>\n";
 
-static int ignore_row(void *user, double time, const double *values, int n)
+/* Notes the allocation count at the first row (user: a long, -1 until then). */
+static int note_first_row(void *user, double time, const double *values, int n)
 {
-    (void)user;
+    long *at_first_row = user;
     (void)time;
     (void)values;
     (void)n;
+    if (*at_first_row < 0)
+        *at_first_row = allocations;
     return 0;
 }
 
@@ -66,23 +70,30 @@ static void test_step_loop_does_not_allocate(void **state)
     sd_model *m = NULL;
     assert_int_equal(sd_model_load_buffer(model, strlen(model), "noalloc.xmile", d, &m), SD_OK);
     const int methods[] = {SD_EULER, SD_RK2, SD_RK2_HEUN, SD_RK4, SD_RK45};
-    for (size_t i = 0; i < sizeof methods / sizeof methods[0]; i++) {
-        sd_sim_options o;
-        sd_sim_options_default(&o);
-        o.method = methods[i];
-        sd_sim *s = sd_sim_new(m, &o, d);
-        assert_non_null(s);
-        long before = allocations;
-        int rc = sd_sim_run(s, ignore_row, NULL, d);
-        long during = allocations - before;
-        if (rc != SD_OK)
-            sd_diags_print(d, stderr);
-        assert_int_equal(rc, SD_OK);
-        assert_true(sd_sim_evaluations(s) > 5000);
-        print_message("  method %d: %ld allocations in the run\n", methods[i], during);
-        assert_int_equal(during, 0);
-        sd_sim_free(s);
-    }
+    for (int native = 0; native < 2; native++)
+        for (size_t i = 0; i < sizeof methods / sizeof methods[0]; i++) {
+            sd_sim_options o;
+            sd_sim_options_default(&o);
+            o.method = methods[i];
+            o.native = native ? SD_NATIVE_ON : SD_NATIVE_OFF;
+            sd_sim *s = sd_sim_new(m, &o, d);
+            assert_non_null(s);
+            long before = allocations, at_first_row = -1;
+            int rc = sd_sim_run(s, note_first_row, &at_first_row, d);
+            long during = allocations - (native ? at_first_row : before);
+            if (rc != SD_OK)
+                sd_diags_print(d, stderr);
+            assert_int_equal(rc, SD_OK);
+            assert_true(sd_sim_evaluations(s) > 5000);
+            const char *why;
+            if (native && !sd_sim_native_used(s, &why))
+                fail_msg("native code not used: %s", why);
+            print_message("  method %d%s: %ld allocations in the run%s\n", methods[i],
+                          native ? " (native code)" : "", during,
+                          native ? " after its first row" : "");
+            assert_int_equal(during, 0);
+            sd_sim_free(s);
+        }
     sd_model_free(m);
     sd_diags_free(d);
 }
