@@ -156,6 +156,8 @@ static double ig_grid_time(const sd_sim *s, long k)
     return k > s->nsteps ? s->stop : s->start + (double)k * s->dt;
 }
 
+enum { IG_MAX_SEGMENT_STEPS = 100000 }; /* accepted rk45 steps within one DT */
+
 /* Integrates from t to target with Dormand-Prince steps; the inputs that hold within a step
  * read the segment's start. *h carries the step size from segment to segment. */
 static int dp_segment(sd_sim *s, double t, double target, double *h, double *const k[7])
@@ -164,7 +166,17 @@ static int dp_segment(sd_sim *s, double t, double target, double *h, double *con
     const int n = m->nstocks;
     double *y = s->v + m->stock_base;
     const double held = t;
+    long steps = 0;
     while (t < target) {
+        if (++steps > IG_MAX_SEGMENT_STEPS) {
+            /* a discontinuity the error control keeps refining (a flow that switches as a
+             * stock crosses a value, say) would otherwise take hours */
+            dg_error(s->d, m->path, 0, 0, NULL,
+                     "rk45: more than %d steps between times %g and %g (the model may be "
+                     "discontinuous or stiff: try --method cvode, or a fixed-step method)",
+                     IG_MAX_SEGMENT_STEPS, held, target);
+            return SD_ERUN;
+        }
         /* the derivative at (t, y) is in the derivative slots: from sim_official or the last
          * stage of the previous step (same state, same held inputs, so the same values) */
         memcpy(s->y0, y, (size_t)n * sizeof(double));
@@ -299,13 +311,15 @@ int ig_run_cvode(sd_sim *s)
         rc = sim_official(s, t, last || k % s->save_every == 0);
         if (rc != SD_OK || s->stopped || last)
             goto done;
-        sim_commit(s);
-        if (n == 0)
+        if (n == 0) {
+            sim_commit(s);
             continue;
+        }
         double target = ig_grid_time(s, k + 1);
         s->held_time = t;
-        /* held inputs change at grid points: restart the solver's history there */
-        if (k > 0 && m->held_inputs && CVodeReInit(mem, t, y) != CV_SUCCESS) {
+        /* held inputs and PREVIOUS values change at grid points: restart the solver's
+         * history there */
+        if (k > 0 && (m->held_inputs || m->ncommit > 0) && CVodeReInit(mem, t, y) != CV_SUCCESS) {
             what = "CVodeReInit";
             goto fail;
         }
@@ -328,6 +342,9 @@ int ig_run_cvode(sd_sim *s)
                 goto fail;
             }
         }
+        /* PREVIOUS takes the step's start values after the step, as in the other methods:
+         * within the step it still reads those of one DT earlier */
+        sim_commit(s);
     }
 
 fail:

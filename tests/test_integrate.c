@@ -1,6 +1,9 @@
 /* test_integrate.c: the integrators against closed forms. Exponential decay and an undamped
  * oscillator are run at halving time steps; the global error must shrink at each method's
- * order (Euler 1, RK2 2, RK4 4, within 0.15), and CVODE must land within 1e-8 relative. */
+ * order (Euler 1, RK2 2, RK4 4, within 0.15), and CVODE must land within 1e-8 relative.
+ * CVODE on a stock fed through PREVIOUS (an input that jumps at every DT) against the exact
+ * piecewise solution; rk45 on a flow that switches as a stock empties stops with a message
+ * instead of refining the switch for ever. */
 #include "testutil.h"
 
 #include <stdlib.h>
@@ -132,6 +135,71 @@ static void test_cvode_accuracy(void **state)
     }
 }
 
+/* level' = (lw - level) / 3 with lw = PREVIOUS(w), w = 5 sin(TIME): lw is constant between
+ * grid points (w one DT earlier; w itself at the start), so each DT is an exact exponential. */
+static const char previous_model[] =
+    "<xmile xmlns=\"http://docs.oasis-open.org/xmile/ns/XMILE/v1.0\" version=\"1.0\">\n"
+    "<header><vendor>SIMPLE tests</vendor></header>\n"
+    "<sim_specs><start>1</start><stop>10</stop><dt>0.5</dt></sim_specs>\n"
+    "<model><variables>\n"
+    "<aux name=\"w\"><eqn>SIN(TIME) * 5</eqn></aux>\n"
+    "<aux name=\"lw\"><eqn>PREVIOUS(w)</eqn></aux>\n"
+    "<stock name=\"level\"><eqn>0</eqn><inflow>f</inflow></stock>\n"
+    "<flow name=\"f\"><eqn>(lw - level) / 3</eqn></flow>\n"
+    "</variables></model></xmile>\n";
+
+static void test_cvode_previous(void **state)
+{
+    (void)state;
+    double level = 0, t = 1;
+    for (int k = 0; k < 18; k++, t += 0.5) {
+        double c = 5 * sin(k == 0 ? t : t - 0.5);
+        level = c + (level - c) * exp(-0.5 / 3);
+    }
+    const int methods[] = {SD_CVODE, SD_CVODE_ADAMS, SD_RK45};
+    for (int i = 0; i < 3; i++) {
+        double got = final_value(previous_model, "level", methods[i], 0.5);
+        print_message("  method %d: level(10) = %.15g, exact %.15g\n", methods[i], got, level);
+        assert_close_rel(got, level, 1e-7);
+    }
+}
+
+/* The drain stops when the tank is empty and the fill is slower: the tank chatters about 0. */
+static const char chatter_model[] =
+    "<xmile xmlns=\"http://docs.oasis-open.org/xmile/ns/XMILE/v1.0\" version=\"1.0\">\n"
+    "<header><vendor>SIMPLE tests</vendor></header>\n"
+    "<sim_specs><start>0</start><stop>8</stop><dt>0.25</dt></sim_specs>\n"
+    "<model><variables>\n"
+    "<stock name=\"tank\"><non_negative/><eqn>5</eqn><inflow>fill</inflow>"
+    "<outflow>drain</outflow></stock>\n"
+    "<flow name=\"fill\"><non_negative/><eqn>SIN(TIME) * 2</eqn></flow>\n"
+    "<flow name=\"drain\"><non_negative/><eqn>IF tank > 0 THEN 3 ELSE 0</eqn></flow>\n"
+    "</variables></model></xmile>\n";
+
+static void test_rk45_gives_up_on_a_switch(void **state)
+{
+    (void)state;
+    sd_diags *d = sd_diags_new();
+    sd_model *m = NULL;
+    assert_int_equal(sd_model_load_buffer(chatter_model, strlen(chatter_model), "chatter.xmile",
+                                          d, &m),
+                     SD_OK);
+    sd_sim_options o;
+    sd_sim_options_default(&o);
+    o.method = SD_RK45;
+    sd_sim *s = sd_sim_new(m, &o, d);
+    assert_non_null(s);
+    assert_int_equal(sd_sim_run(s, NULL, NULL, d), SD_ERUN);
+    assert_int_equal(sd_diags_count(d), 1);
+    const char *msg = sd_diags_message(d, 0);
+    print_message("  %s\n", msg);
+    assert_non_null(strstr(msg, "chatter.xmile: error: rk45: more than 100000 steps between "
+                                "times 2.75 and 3 (the model may be discontinuous or stiff"));
+    sd_sim_free(s);
+    sd_model_free(m);
+    sd_diags_free(d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -139,6 +207,8 @@ int main(void)
         cmocka_unit_test(test_decay_orders),
         cmocka_unit_test(test_oscillator_orders),
         cmocka_unit_test(test_cvode_accuracy),
+        cmocka_unit_test(test_cvode_previous),
+        cmocka_unit_test(test_rk45_gives_up_on_a_switch),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
