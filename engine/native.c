@@ -242,7 +242,7 @@ static int nt_load_text(const char *text, size_t size, nt_code *code, char *log,
     snprintf(opath, sizeof opath, "%s.so", base);
     if (nt_same_file(cpath, text, size) && access(opath, R_OK) == 0 &&
         nt_open(opath, code) == NT_OK)
-        return NT_OK;
+        return NT_OK; /* an object that does not load (damaged, say) is compiled again */
 
     const char *cc = nt_compiler(ccbuf, sizeof ccbuf);
     if (!cc)

@@ -229,19 +229,29 @@ static ng_val ng_pop(ng_state *g)
 
 /* ---- slots ---- */
 
+/* The array p (of *cap elements, n in use) with room for one more: p itself, or its new
+ * place; NULL, with p untouched and the status set, when memory ran out. */
+static void *ng_grow(ng_state *g, void *p, int *cap, int n, size_t elem)
+{
+    if (n < *cap)
+        return p;
+    int more = *cap ? 2 * *cap : 64;
+    void *q = realloc(p, (size_t)more * elem);
+    if (!q) {
+        g->status = NT_UNSUPPORTED;
+        return NULL;
+    }
+    *cap = more;
+    return q;
+}
+
 static void ng_set_fwd(ng_state *g, int slot, ng_val x)
 {
     if (g->depth > 0) {
-        if (g->nundo == g->capundo) {
-            int cap = g->capundo ? 2 * g->capundo : 256;
-            ng_undo *u = realloc(g->undo, (size_t)cap * sizeof *u);
-            if (!u) {
-                g->status = NT_UNSUPPORTED;
-                return;
-            }
-            g->undo = u;
-            g->capundo = cap;
-        }
+        ng_undo *u = ng_grow(g, g->undo, &g->capundo, g->nundo, sizeof *u);
+        if (!u)
+            return;
+        g->undo = u;
         g->undo[g->nundo++] = (ng_undo){slot, g->has_fwd[slot], g->fwd[slot]};
     }
     g->fwd[slot] = x;
@@ -308,16 +318,10 @@ static void ng_store(ng_state *g, int slot, ng_val x)
         g->dyn[slot] = 1;
     }
     if (g->depth > 0) {
-        if (g->ninner == g->capinner) {
-            int cap = g->capinner ? 2 * g->capinner : 64;
-            int *in = realloc(g->inner, (size_t)cap * sizeof *in);
-            if (!in) {
-                g->status = NT_UNSUPPORTED;
-                return;
-            }
-            g->inner = in;
-            g->capinner = cap;
-        }
+        int *in = ng_grow(g, g->inner, &g->capinner, g->ninner, sizeof *in);
+        if (!in)
+            return;
+        g->inner = in;
         g->inner[g->ninner++] = slot;
     }
     ng_set_fwd(g, slot, x);
