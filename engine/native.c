@@ -38,6 +38,7 @@ const char *nt_reason(int status)
         return "no cache folder could be made ($SIMPLE_CACHE_DIR, $XDG_CACHE_HOME or $HOME)";
     case NT_COMPILE_FAILED: return "the C compiler failed";
     case NT_LOAD_FAILED: return "the compiled code could not be loaded";
+    case NT_NOT_CACHED: return "compiling would take longer than the run gains from it";
     default: return "unknown";
     }
 }
@@ -210,10 +211,10 @@ static int nt_open(const char *obj, nt_code *code)
     return NT_OK;
 }
 
-static int nt_load_text(const char *text, size_t size, nt_code *code, char *log,
-                        size_t logsize);
+static int nt_load_text(const char *text, size_t size, int may_compile, nt_code *code,
+                        char *log, size_t logsize);
 
-int nt_load(const nt_source *src, nt_code *code, char *log, size_t logsize)
+int nt_load(const nt_source *src, int may_compile, nt_code *code, char *log, size_t logsize)
 {
     size_t head = sizeof nt_flags_line - 1;
     char *text = malloc(head + src->size + 1);
@@ -221,14 +222,14 @@ int nt_load(const nt_source *src, nt_code *code, char *log, size_t logsize)
         return NT_LOAD_FAILED;
     memcpy(text, nt_flags_line, head);
     memcpy(text + head, src->text, src->size + 1);
-    int rc = nt_load_text(text, head + src->size, code, log, logsize);
+    int rc = nt_load_text(text, head + src->size, may_compile, code, log, logsize);
     free(text);
     return rc;
 }
 
 /* nt_load for the whole text of the file, the options' line included. */
-static int nt_load_text(const char *text, size_t size, nt_code *code, char *log,
-                        size_t logsize)
+static int nt_load_text(const char *text, size_t size, int may_compile, nt_code *code,
+                        char *log, size_t logsize)
 {
     char dir[4096], name[33], base[4200], cpath[4300], opath[4300], tmpobj[4300], ccbuf[4096];
     memset(code, 0, sizeof *code);
@@ -243,6 +244,8 @@ static int nt_load_text(const char *text, size_t size, nt_code *code, char *log,
     if (nt_same_file(cpath, text, size) && access(opath, R_OK) == 0 &&
         nt_open(opath, code) == NT_OK)
         return NT_OK; /* an object that does not load (damaged, say) is compiled again */
+    if (!may_compile)
+        return NT_NOT_CACHED;
 
     const char *cc = nt_compiler(ccbuf, sizeof ccbuf);
     if (!cc)

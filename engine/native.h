@@ -57,6 +57,7 @@ enum {
     NT_NO_CACHE,       /* no folder to keep compiled code in */
     NT_COMPILE_FAILED,
     NT_LOAD_FAILED,
+    NT_NOT_CACHED,     /* AUTO: not in the cache, and compiling would cost more than it saves */
 };
 
 /* VM instructions one evaluation of p executes at most (loops counted in full, both arms of
@@ -83,10 +84,11 @@ struct nt_code {
 /* The folder compiled code is kept in: $SIMPLE_CACHE_DIR, else $XDG_CACHE_HOME/simple, else
  * $HOME/.cache/simple; created (mode 0700) when missing. Returns 0 or -1. */
 int nt_cache_dir(char *out, size_t size);
-/* Finds src in the cache (the stored source must equal it byte for byte) or compiles it there
- * with $SIMPLE_CC (default cc), then loads it into *code. log gets the compiler's messages on
- * NT_COMPILE_FAILED (a path). Returns NT_OK or a reason. */
-int nt_load(const nt_source *src, nt_code *code, char *log, size_t logsize);
+/* Finds src in the cache (the stored source must equal it byte for byte) or, when may_compile
+ * is set, compiles it there with $SIMPLE_CC (default cc), then loads it into *code. log gets
+ * the compiler's messages on NT_COMPILE_FAILED (a path). Returns NT_OK or a reason
+ * (NT_NOT_CACHED when it is not in the cache and may not be compiled). */
+int nt_load(const nt_source *src, int may_compile, nt_code *code, char *log, size_t logsize);
 void nt_unload(nt_code *code);
 const char *nt_reason(int status);
 

@@ -372,10 +372,15 @@ static double sim_nt_area(void *sim, int gf, double from, double to)
     return gf_area(s->m->gfs[gf], from, to);
 }
 
+/* AUTO's judgement, from figures measured on the SIMPLE template (gcc 12 -O2, 2026): the VM
+ * runs about 3e-9 s per instruction; gcc compiles generated code at about 4e-6 s per byte. */
+#define SIM_VM_SECONDS 3e-9       /* per VM instruction executed */
+#define SIM_CC_SECONDS 4e-6       /* per byte of generated source compiled */
+#define SIM_NATIVE_LOOK 3e7       /* VM instructions a run must execute for AUTO to look */
 enum {
-    SIM_NATIVE_MAX = 400000, /* unrolled VM instructions: beyond, compiling takes too long */
+    SIM_NATIVE_MAX = 400000,      /* unrolled VM instructions: the generator stops beyond */
+    SIM_NATIVE_MAX_TEXT = 8 << 20 /* bytes of source: gcc would take minutes beyond */
 };
-#define SIM_NATIVE_WORTH 3e8 /* VM instructions a run must execute for AUTO to compile (~1 s) */
 
 static int sim_native_mode(const sd_sim *s)
 {
@@ -411,12 +416,16 @@ static void sim_attach_native(sd_sim *s)
     if (mode == SD_NATIVE_OFF)
         return;
     double per_eval = nt_estimate(m, &m->flow_prog);
+    double work = per_eval * sim_evals_per_step(s->method) * (double)(s->nsteps + 1);
     s->native_status = NT_SHORT;
-    if (mode == SD_NATIVE_AUTO &&
-        per_eval * sim_evals_per_step(s->method) * (double)(s->nsteps + 1) < SIM_NATIVE_WORTH)
+    if (mode == SD_NATIVE_AUTO && work < SIM_NATIVE_LOOK)
         return;
     nt_source src;
     int rc = nt_generate(m, s->v, &s->ctx, SIM_NATIVE_MAX, &src);
+    if (rc == NT_OK && src.size > SIM_NATIVE_MAX_TEXT) {
+        nt_source_free(&src);
+        rc = NT_TOO_BIG;
+    }
     if (rc == NT_OK) {
         if (s->native.eval && s->native_src.size == src.size &&
             memcmp(s->native_src.text, src.text, src.size) == 0) {
@@ -426,7 +435,11 @@ static void sim_attach_native(sd_sim *s)
             nt_source_free(&s->native_src);
             s->native_src = src;
             char log[4400];
-            rc = nt_load(&s->native_src, &s->native, log, sizeof log);
+            /* AUTO compiles when interpreting would take longer than compiling; what is in
+             * the cache it uses whatever the run's length */
+            int may_compile = mode == SD_NATIVE_ON ||
+                              work * SIM_VM_SECONDS > (double)s->native_src.size * SIM_CC_SECONDS;
+            rc = nt_load(&s->native_src, may_compile, &s->native, log, sizeof log);
             if (rc == NT_COMPILE_FAILED)
                 dg_warning(s->d, m->path, 0, 0, NULL, "the C compiler's messages are in %s", log);
         }

@@ -117,10 +117,11 @@ typedef struct {
 /* Native code (engine/native.h): at the start of a run the per-evaluation program can be
  * specialised on the run's constants and compiled by the system's C compiler, kept in a cache
  * folder ($SIMPLE_CACHE_DIR, else ~/.cache/simple) for the next run with the same constants.
- * It computes exactly what the interpreter computes. AUTO compiles when the run is long enough
- * to gain from it (about a second of interpreting) and a compiler is there; the environment
- * variable SIMPLE_NATIVE=on|off|auto overrides AUTO. When native code cannot be had, the
- * interpreter runs (with a warning when ON asked for it). */
+ * It computes exactly what the interpreter computes. AUTO uses code already in the cache for
+ * any run but a very short one, and compiles when that costs less than interpreting the run
+ * would (and a compiler is there); the environment variable SIMPLE_NATIVE=on|off|auto
+ * overrides AUTO. When native code cannot be had, the interpreter runs (with a warning when
+ * ON asked for it). */
 typedef enum { SD_NATIVE_AUTO = 0, SD_NATIVE_ON, SD_NATIVE_OFF } sd_native;
 void sd_sim_options_default(sd_sim_options *o);
 

@@ -36,9 +36,10 @@ static const char run_help[] =
     "  --mount-path DIRS  folders or .mnt files searched for parts first (colon-separated),\n"
     "                  before $SIMPLE_MOUNT_PATH and the shipped mountlib/\n"
     "  --native M      compile the run to native code with the system's C compiler: auto\n"
-    "                  (default: when the run would take about a second or more to\n"
-    "                  interpret; $SIMPLE_NATIVE may say on or off instead), on, off. The\n"
-    "                  results are the same to the last bit; compiled code is kept in\n"
+    "                  (default: use code already compiled for these constants, or\n"
+    "                  compile when that costs less than interpreting the run;\n"
+    "                  $SIMPLE_NATIVE may say on or off instead), on, off. Results are\n"
+    "                  the same to the last bit. Compiled code is kept in\n"
     "                  $SIMPLE_CACHE_DIR, else ~/.cache/simple, for the next run\n"
     "Exit status: 0 done, 1 the run failed (NaN, solver), 2 bad model, data or usage.\n";
 
