@@ -93,6 +93,16 @@ void sx_curve_linear(sx_curve *c, double k, double span)
     sx_curve_set(c, 3, d, f);
 }
 
+void sx_box_corners(sx_params *p, double lx, double ly, double zlo, double zhi)
+{
+    p->npoints = 8;
+    for (int j = 0; j < 8; j++) {
+        p->point_position[j][0] = (j & 1 ? 0.5 : -0.5) * lx;
+        p->point_position[j][1] = (j & 2 ? 0.5 : -0.5) * ly;
+        p->point_position[j][2] = j & 4 ? zhi : zlo;
+    }
+}
+
 void sx_rotation(const double angle_deg[3], double A[3][3])
 {
     double tx = angle_deg[0] * SX_PI / 180, ty = angle_deg[1] * SX_PI / 180,

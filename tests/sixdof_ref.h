@@ -196,6 +196,9 @@ typedef struct {
 void sx_defaults(sx_params *p);  /* g, scales 1, strokes infinite, everything else 0 */
 void sx_curve_set(sx_curve *c, int n, const double *d, const double *f);
 void sx_curve_linear(sx_curve *c, double k, double span); /* F = k d on [-span, span] */
+/* The output points: the 8 corners of a box lx by ly (centred on x = y = 0) from z = zlo to zhi;
+ * point j is at +x when j & 1, +y when j & 2, zhi when j & 4. */
+void sx_box_corners(sx_params *p, double lx, double ly, double zlo, double zhi);
 void sx_rotation(const double angle_deg[3], double A[3][3]);   /* Eq. 8 */
 double sx_ld(const sx_curve *c, double x);                     /* force */
 double sx_ld_slope(const sx_curve *c, double x);  /* tangent; mean of both sides at a point */

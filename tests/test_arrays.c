@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "simple.h"
+#include "testmodel.h"
 
 #define EXAMPLES SIMPLE_SOURCE_DIR "/models/examples/arrays/"
 
@@ -44,14 +45,8 @@ typedef tr_rows run_t; /* tests/rows.c keeps the rows */
  * the model is owned by r. */
 static void load(const char *path, const char *text, run_t *r)
 {
-    sd_diags *d = sd_diags_new();
     memset(r, 0, sizeof *r);
-    int rc = text ? sd_model_load_buffer(text, strlen(text), "unrolled.xmile", d, &r->m)
-                  : sd_model_load(path, d, &r->m);
-    if (rc != SD_OK)
-        sd_diags_print(d, stderr);
-    sd_diags_free(d); /* before the assert, which does not return */
-    assert_int_equal(rc, SD_OK);
+    r->m = text ? tm_load_buffer(text, strlen(text), "unrolled.xmile") : tm_load(path);
     r->ncols = sd_model_var_count(r->m);
 }
 
@@ -67,13 +62,9 @@ static void run_loaded(run_t *r, int method, const char *set, double setv)
     assert_non_null(s);
     if (set)
         assert_int_equal(sd_sim_set(s, set, setv, d), SD_OK);
-    r->nrows = 0;
-    int rc = sd_sim_run(s, tr_keep_row, r, d);
-    if (rc != SD_OK)
-        sd_diags_print(d, stderr);
-    assert_int_equal(rc, SD_OK);
-    sd_sim_free(s);
     sd_diags_free(d);
+    tr_run(s, r);
+    sd_sim_free(s);
 }
 
 static void run_file(const char *file, run_t *r)
@@ -88,37 +79,12 @@ static void run_text(const char *text, int method, run_t *r)
     run_loaded(r, method, NULL, 0);
 }
 
-static void run_free(run_t *r)
-{
-    sd_model_free(r->m);
-    free(r->time);
-    free(r->vals);
-    memset(r, 0, sizeof *r);
-}
-
-static int column(const run_t *r, const char *name)
-{
-    int c = sd_model_find_var(r->m, name);
-    if (c < 0)
-        print_error("no output column '%s'\n", name);
-    assert_true(c >= 0);
-    return c;
-}
-
-/* Value of `name` in row i. */
-static double at(const run_t *r, int i, const char *name)
-{
-    int c = column(r, name);
-    assert_true(i >= 0 && i < r->nrows);
-    return r->vals[(size_t)i * (size_t)r->ncols + (size_t)c];
-}
-
 /* Value of `name` in the row at time t (which must be saved). */
 static double at_time(const run_t *r, double t, const char *name)
 {
     for (int i = 0; i < r->nrows; i++)
         if (fabs(r->time[i] - t) < 1e-9)
-            return at(r, i, name);
+            return tr_at(r, i, name);
     print_error("no row at time %g\n", t);
     fail();
     return NAN;
@@ -158,7 +124,7 @@ static int assert_unrolled(const run_t *arr, const run_t *sc, double rel)
         const char *name = sd_model_var_name(arr->m, c);
         char twin[512];
         unrolled_name(name, twin, sizeof twin);
-        int k = column(sc, twin);
+        int k = tr_col(sc, twin);
         int exact = 1;
         for (int i = 0; i < arr->nrows; i++) {
             double a = arr->vals[(size_t)i * (size_t)arr->ncols + (size_t)c];
@@ -176,25 +142,6 @@ static int assert_unrolled(const run_t *arr, const run_t *sc, double rel)
         inexact += !exact;
     }
     return inexact;
-}
-
-/* Loads path, which must fail, and checks that some diagnostic contains message. */
-static void assert_load_error(const char *text, const char *message)
-{
-    sd_diags *d = sd_diags_new();
-    sd_model *m = NULL;
-    int rc = sd_model_load_buffer(text, strlen(text), "test.xmile", d, &m);
-    assert_int_not_equal(rc, SD_OK);
-    int found = 0;
-    for (int i = 0; i < sd_diags_count(d); i++)
-        found |= strstr(sd_diags_message(d, i), message) != NULL;
-    if (!found) {
-        print_error("no diagnostic contains \"%s\"; got:\n", message);
-        sd_diags_print(d, stderr);
-    }
-    assert_true(found);
-    sd_model_free(m);
-    sd_diags_free(d);
 }
 
 /* ---- regional_population.xmile: 1-D apply-to-all stock and flow ---- */
@@ -234,10 +181,10 @@ static void test_regional_population(void **state)
             char name[64];
             snprintf(name, sizeof name, "Population[%s]", reg[k]);
             double e = p0[k] * pow(1 + 0.25 * (b[k] - 0.01), i);
-            assert_near(at(&r, i, name), e, 1e-12, name, r.time[i]);
+            assert_near(tr_at(&r, i, name), e, 1e-12, name, r.time[i]);
             total += e;
         }
-        assert_near(at(&r, i, "total population"), total, 1e-12, "total", r.time[i]);
+        assert_near(tr_at(&r, i, "total population"), total, 1e-12, "total", r.time[i]);
     }
     assert_close(at_time(&r, 10, "Population[North]"), 1220.794236486794, 1e-9);
     assert_close(at_time(&r, 10, "Population[South]"), 2210.066020258137, 1e-9);
@@ -247,17 +194,17 @@ static void test_regional_population(void **state)
      * equal its deaths, so South stays at exactly 2000 and the others do not change */
     run_loaded(&r, -1, "birth rate[South]", 0.01);
     for (int i = 0; i < r.nrows; i++) {
-        assert_true(at(&r, i, "Population[South]") == 2000);
-        assert_true(at(&r, i, "Population[North]") == at(&u, i, "Population North"));
+        assert_true(tr_at(&r, i, "Population[South]") == 2000);
+        assert_true(tr_at(&r, i, "Population[North]") == tr_at(&u, i, "Population North"));
     }
     /* an array's name sets every element: North's births now equal its deaths */
     run_loaded(&r, -1, "death rate", 0.03);
     for (int i = 0; i < r.nrows; i++) {
-        assert_true(at(&r, i, "Population[North]") == 1000);
-        assert_true(at(&r, i, "deaths[East]") == at(&r, i, "Population[East]") * 0.03);
+        assert_true(tr_at(&r, i, "Population[North]") == 1000);
+        assert_true(tr_at(&r, i, "deaths[East]") == tr_at(&r, i, "Population[East]") * 0.03);
     }
-    run_free(&r);
-    run_free(&u);
+    tr_free(&r);
+    tr_free(&u);
 }
 
 /* ---- region_age.xmile: 2-D, column names and order ---- */
@@ -328,13 +275,13 @@ static void test_region_age(void **state)
     assert_int_equal(count, 0);
 
     /* year 1 by hand */
-    assert_close(at(&r, 1, "People[North,Young]"), 300 + 0.02 * 1000 - 20, 1e-12);
-    assert_close(at(&r, 1, "People[North,Adult]"), 500 + 20 - 500.0 / 45, 1e-12);
-    assert_close(at(&r, 1, "People[North,Old]"), 200 + 500.0 / 45 - 10, 1e-12);
-    assert_close(at(&r, 1, "People[South,Young]"), 600 + 0.035 * 1400 - 40, 1e-12);
-    assert_close(at(&r, 0, "people by age[Adult]"), 1200, 0);
-    run_free(&r);
-    run_free(&u);
+    assert_close(tr_at(&r, 1, "People[North,Young]"), 300 + 0.02 * 1000 - 20, 1e-12);
+    assert_close(tr_at(&r, 1, "People[North,Adult]"), 500 + 20 - 500.0 / 45, 1e-12);
+    assert_close(tr_at(&r, 1, "People[North,Old]"), 200 + 500.0 / 45 - 10, 1e-12);
+    assert_close(tr_at(&r, 1, "People[South,Young]"), 600 + 0.035 * 1400 - 40, 1e-12);
+    assert_close(tr_at(&r, 0, "people by age[Adult]"), 1200, 0);
+    tr_free(&r);
+    tr_free(&u);
 }
 
 /* ---- cube_3d.xmile: 3-D ---- */
@@ -363,32 +310,32 @@ static void test_cube_3d(void **state)
                 double code = 100 * p + 10 * q + s;
                 total += code;
                 for (int i = 0; i < r.nrows; i++) {
-                    assert_true(at(&r, i, name) == code);
-                    assert_near(at(&r, i, out), r.time[i] * code / 100, 1e-12, out, r.time[i]);
+                    assert_true(tr_at(&r, i, name) == code);
+                    assert_near(tr_at(&r, i, out), r.time[i] * code / 100, 1e-12, out, r.time[i]);
                 }
             }
     assert_close(total, 4140, 0);
     int last = r.nrows - 1;
-    assert_close(at(&r, last, "code total"), total, 0);
-    assert_close(at(&r, last, "one code"), 234, 0);
-    assert_close(at(&r, last, "Output[Beta,Gears,4]"), 11.7, 1e-12);
+    assert_close(tr_at(&r, last, "code total"), total, 0);
+    assert_close(tr_at(&r, last, "one code"), 234, 0);
+    assert_close(tr_at(&r, last, "Output[Beta,Gears,4]"), 11.7, 1e-12);
     for (int p = 1; p <= 2; p++)
         for (int q = 1; q <= 3; q++) {
             char name[64];
             snprintf(name, sizeof name, "code over shifts[%s,%s]", plant[p - 1], product[q - 1]);
-            assert_close(at(&r, last, name), 400 * p + 40 * q + 10, 0);
+            assert_close(tr_at(&r, last, name), 400 * p + 40 * q + 10, 0);
         }
     for (int s = 1; s <= 4; s++) {
         char name[64];
         snprintf(name, sizeof name, "code over plants and products[%d]", s);
-        assert_close(at(&r, last, name), 6 * s + 1020, 0);
+        assert_close(tr_at(&r, last, name), 6 * s + 1020, 0);
     }
     for (int q = 1; q <= 3; q++) {
         char name[64];
         snprintf(name, sizeof name, "second shift[%s]", product[q - 1]);
-        assert_close(at(&r, last, name), 5 * (100 + 10 * q + 2) / 100.0, 1e-12);
+        assert_close(tr_at(&r, last, name), 5 * (100 + 10 * q + 2) / 100.0, 1e-12);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- dynamic_index.xmile, dynamic_index_nan.xmile ---- */
@@ -407,17 +354,17 @@ static void test_dynamic_index(void **state)
     for (int i = 0; i < r.nrows; i++) {
         double t = r.time[i];
         int k = (int)floor(t);
-        assert_close(at(&r, i, "step index"), k, 0);
-        assert_close(at(&r, i, "next square"), square_or(k + 1, 0), 0);
-        assert_close(at(&r, i, "back two"), square_or(k - 2, 0), 0);
-        assert_close(at(&r, i, "fractional"), square_or((int)floor(t / 2 + 1), 0), 0);
+        assert_close(tr_at(&r, i, "step index"), k, 0);
+        assert_close(tr_at(&r, i, "next square"), square_or(k + 1, 0), 0);
+        assert_close(tr_at(&r, i, "back two"), square_or(k - 2, 0), 0);
+        assert_close(tr_at(&r, i, "fractional"), square_or((int)floor(t / 2 + 1), 0), 0);
         for (int s = 1; s <= 5; s++) {
             char name[32];
             snprintf(name, sizeof name, "window[%d]", s);
-            assert_close(at(&r, i, name), square_or(s + k, 0), 0);
+            assert_close(tr_at(&r, i, name), square_or(s + k, 0), 0);
         }
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 static void test_dynamic_index_nan(void **state)
@@ -428,10 +375,10 @@ static void test_dynamic_index_nan(void **state)
     assert_int_equal(r.nrows, 8);
     for (int i = 0; i < r.nrows; i++) {
         int k = (int)r.time[i];
-        assert_close(at(&r, i, "guarded next square"), square_or(k + 1, -1), 0);
-        assert_close(at(&r, i, "in range"), k + 1 <= 5, 0);
+        assert_close(tr_at(&r, i, "guarded next square"), square_or(k + 1, -1), 0);
+        assert_close(tr_at(&r, i, "in range"), k + 1 <= 5, 0);
     }
-    run_free(&r);
+    tr_free(&r);
 
     /* read unguarded, the NaN reaches a variable and stops the run, naming it and the time */
     static const char text[] =
@@ -475,14 +422,14 @@ static void test_lookup_by_index(void **state)
     for (int i = 0; i < r.nrows; i++) {
         double t = r.time[i];
         int k = 1 + (int)floor(t) % 3;
-        assert_close(at(&r, i, "k"), k, 0);
-        assert_close(at(&r, i, "chosen price"), chosen[k - 1], 1e-12);
-        assert_close(at(&r, i, "no such table"), 0, 0);
-        assert_close(at(&r, i, "price by sector[Farm]"), t, 1e-12);
-        assert_close(at(&r, i, "price by sector[Mine]"), 2 * t, 1e-12);
-        assert_close(at(&r, i, "price by sector[Mill]"), mill(t), 1e-12);
+        assert_close(tr_at(&r, i, "k"), k, 0);
+        assert_close(tr_at(&r, i, "chosen price"), chosen[k - 1], 1e-12);
+        assert_close(tr_at(&r, i, "no such table"), 0, 0);
+        assert_close(tr_at(&r, i, "price by sector[Farm]"), t, 1e-12);
+        assert_close(tr_at(&r, i, "price by sector[Mine]"), 2 * t, 1e-12);
+        assert_close(tr_at(&r, i, "price by sector[Mill]"), mill(t), 1e-12);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 static double farm_response(double x)
@@ -505,15 +452,15 @@ static void test_element_gf(void **state)
     assert_int_equal(r.ncols, 6);
     for (int i = 0; i < r.nrows; i++) {
         double t = r.time[i];
-        assert_close(at(&r, i, "price by sector[Farm]"), t, 1e-12);
-        assert_close(at(&r, i, "price by sector[Mine]"), 2 * t, 1e-12);
-        assert_close(at(&r, i, "price by sector[Mill]"), mill(t), 1e-12);
-        assert_close(at(&r, i, "response[Farm]"), farm_response(t), 1e-12);
-        assert_close(at(&r, i, "response[Mine]"), 5, 0);
+        assert_close(tr_at(&r, i, "price by sector[Farm]"), t, 1e-12);
+        assert_close(tr_at(&r, i, "price by sector[Mine]"), 2 * t, 1e-12);
+        assert_close(tr_at(&r, i, "price by sector[Mill]"), mill(t), 1e-12);
+        assert_close(tr_at(&r, i, "response[Farm]"), farm_response(t), 1e-12);
+        assert_close(tr_at(&r, i, "response[Mine]"), 5, 0);
         double x = 10 - t;
-        assert_close(at(&r, i, "response[Mill]"), x >= 6 ? 3 : x >= 3 ? 2 : 1, 0);
+        assert_close(tr_at(&r, i, "response[Mill]"), x >= 6 ? 3 : x >= 3 ? 2 : 1, 0);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- array_functions.xmile ---- */
@@ -551,22 +498,22 @@ static void test_array_functions(void **state)
     assert_close(p.sd, 3.2, 1e-15);
     for (int i = 0; i < r.nrows; i++) {
         double t = r.time[i];
-        assert_close(at(&r, i, "prime sum"), 28, 0);
-        assert_close(at(&r, i, "prime mean"), 5.6, 1e-15);
-        assert_close(at(&r, i, "prime min"), 2, 0);
-        assert_close(at(&r, i, "prime max"), 11, 0);
-        assert_close(at(&r, i, "prime product"), 2310, 0);
-        assert_close(at(&r, i, "prime stddev"), 3.2, 1e-14);
-        assert_close(at(&r, i, "prime count"), 5, 0);
-        assert_close(at(&r, i, "growing sum"), 28 * t, 1e-12);
-        assert_close(at(&r, i, "growing max"), 11 * t, 1e-12);
+        assert_close(tr_at(&r, i, "prime sum"), 28, 0);
+        assert_close(tr_at(&r, i, "prime mean"), 5.6, 1e-15);
+        assert_close(tr_at(&r, i, "prime min"), 2, 0);
+        assert_close(tr_at(&r, i, "prime max"), 11, 0);
+        assert_close(tr_at(&r, i, "prime product"), 2310, 0);
+        assert_close(tr_at(&r, i, "prime stddev"), 3.2, 1e-14);
+        assert_close(tr_at(&r, i, "prime count"), 5, 0);
+        assert_close(tr_at(&r, i, "growing sum"), 28 * t, 1e-12);
+        assert_close(tr_at(&r, i, "growing max"), 11 * t, 1e-12);
         double all[12], total = 0;
         for (int s = 0; s < 3; s++) {
             stats_t st = stats(sales[s], 4);
             char name[64];
 #define CHECK_STORE(fn, field, tol)                                                          \
     snprintf(name, sizeof name, "store " fn "[%s]", store[s]);                               \
-    assert_close(at(&r, i, name), st.field, tol)
+    assert_close(tr_at(&r, i, name), st.field, tol)
             CHECK_STORE("total", sum, 0);
             CHECK_STORE("mean", mean, 1e-14);
             CHECK_STORE("min", min, 0);
@@ -576,7 +523,7 @@ static void test_array_functions(void **state)
 #undef CHECK_STORE
             for (int q = 0; q < 4; q++) {
                 snprintf(name, sizeof name, "store share[%s,%d]", store[s], q + 1);
-                assert_close(at(&r, i, name), sales[s][q] / st.sum, 1e-15);
+                assert_close(tr_at(&r, i, name), sales[s][q] / st.sum, 1e-15);
                 all[s * 4 + q] = sales[s][q];
                 total += sales[s][q];
             }
@@ -586,17 +533,17 @@ static void test_array_functions(void **state)
             double col[3] = {sales[0][q], sales[1][q], sales[2][q]};
             stats_t st = stats(col, 3);
             snprintf(name, sizeof name, "quarter total[%d]", q + 1);
-            assert_close(at(&r, i, name), st.sum, 0);
+            assert_close(tr_at(&r, i, name), st.sum, 0);
             snprintf(name, sizeof name, "quarter max[%d]", q + 1);
-            assert_close(at(&r, i, name), st.max, 0);
+            assert_close(tr_at(&r, i, name), st.max, 0);
         }
-        assert_close(at(&r, i, "sales total"), total, 0);
-        assert_close(at(&r, i, "sales total"), 156, 0);
-        assert_close(at(&r, i, "sales count"), 12, 0);
-        assert_close(at(&r, i, "sales stddev"), stats(all, 12).sd, 1e-13);
+        assert_close(tr_at(&r, i, "sales total"), total, 0);
+        assert_close(tr_at(&r, i, "sales total"), 156, 0);
+        assert_close(tr_at(&r, i, "sales count"), 12, 0);
+        assert_close(tr_at(&r, i, "sales stddev"), stats(all, 12).sd, 1e-13);
     }
-    assert_close(at(&r, 0, "store stddev[Downtown]"), sqrt(5.25), 1e-14);
-    run_free(&r);
+    assert_close(tr_at(&r, 0, "store stddev[Downtown]"), sqrt(5.25), 1e-14);
+    tr_free(&r);
 }
 
 /* ---- subrange.xmile ---- */
@@ -614,20 +561,20 @@ static void test_subrange(void **state)
     assert_string_equal(sd_model_var_name(r.m, first + 1), "coastal population[South]");
     for (int i = 0; i < r.nrows; i++) {
         double t = r.time[i];
-        assert_close(at(&r, i, "coastal population[West]"), 400 + 4 * t, 1e-12);
-        assert_close(at(&r, i, "coastal population[South]"), 200 + 2 * t, 1e-12);
-        assert_true(at(&r, i, "coastal population[West]") == at(&r, i, "Population[West]"));
-        assert_true(at(&r, i, "coastal population[South]") == at(&r, i, "Population[South]"));
-        assert_close(at(&r, i, "coastal total"), 600 + 6 * t, 1e-12);
-        assert_close(at(&r, i, "coastal history[West,1]"), 41, 0);
-        assert_close(at(&r, i, "coastal history[West,2]"), 42, 0);
-        assert_close(at(&r, i, "coastal history[South,1]"), 21, 0);
-        assert_close(at(&r, i, "coastal history[South,2]"), 22, 0);
-        assert_close(at(&r, i, "coast position[West]"), 1, 0);
-        assert_close(at(&r, i, "coast position[South]"), 2, 0);
+        assert_close(tr_at(&r, i, "coastal population[West]"), 400 + 4 * t, 1e-12);
+        assert_close(tr_at(&r, i, "coastal population[South]"), 200 + 2 * t, 1e-12);
+        assert_true(tr_at(&r, i, "coastal population[West]") == tr_at(&r, i, "Population[West]"));
+        assert_true(tr_at(&r, i, "coastal population[South]") == tr_at(&r, i, "Population[South]"));
+        assert_close(tr_at(&r, i, "coastal total"), 600 + 6 * t, 1e-12);
+        assert_close(tr_at(&r, i, "coastal history[West,1]"), 41, 0);
+        assert_close(tr_at(&r, i, "coastal history[West,2]"), 42, 0);
+        assert_close(tr_at(&r, i, "coastal history[South,1]"), 21, 0);
+        assert_close(tr_at(&r, i, "coastal history[South,2]"), 22, 0);
+        assert_close(tr_at(&r, i, "coast position[West]"), 1, 0);
+        assert_close(tr_at(&r, i, "coast position[South]"), 2, 0);
     }
     assert_close(at_time(&r, 10, "coastal total"), 660, 1e-12);
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- transpose.xmile ---- */
@@ -654,15 +601,15 @@ static void test_transpose(void **state)
                 snprintf(g, sizeof g, "gap[%s,%d]", col[c - 1], row);
                 snprintf(w, sizeof w, "weighted[%s,%d]", col[c - 1], row);
                 double v = 10 * row + c + t;
-                assert_close(at(&r, i, m), v, 0);
-                assert_close(at(&r, i, f), v, 0);
-                assert_close(at(&r, i, g), 0, 0);
-                assert_close(at(&r, i, w), v * c, 0);
+                assert_close(tr_at(&r, i, m), v, 0);
+                assert_close(tr_at(&r, i, f), v, 0);
+                assert_close(tr_at(&r, i, g), 0, 0);
+                assert_close(tr_at(&r, i, w), v * c, 0);
                 total += v;
             }
-        assert_close(at(&r, i, "transpose total"), total, 1e-12);
+        assert_close(tr_at(&r, i, "transpose total"), total, 1e-12);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- dimension_position.xmile ---- */
@@ -677,16 +624,16 @@ static void test_dimension_position(void **state)
         for (int k = 1; k <= 4; k++) {
             char name[64];
             snprintf(name, sizeof name, "growth[%s]", reg[k - 1]);
-            assert_close(at(&r, i, name), k * 0.01, 1e-17);
+            assert_close(tr_at(&r, i, name), k * 0.01, 1e-17);
             snprintf(name, sizeof name, "Capital[%s]", reg[k - 1]);
-            assert_near(at(&r, i, name), 100 * pow(1 + k * 0.01, i), 1e-13, name, r.time[i]);
+            assert_near(tr_at(&r, i, name), 100 * pow(1 + k * 0.01, i), 1e-13, name, r.time[i]);
             snprintf(name, sizeof name, "only south[%s]", reg[k - 1]);
-            assert_close(at(&r, i, name), k == 2, 0);
+            assert_close(tr_at(&r, i, name), k == 2, 0);
             snprintf(name, sizeof name, "reverse order[%s]", reg[k - 1]);
-            assert_close(at(&r, i, name), 5 - k, 0);
+            assert_close(tr_at(&r, i, name), 5 - k, 0);
         }
     assert_close(at_time(&r, 5, "Capital[West]"), 121.66529024, 1e-9);
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- dim_elem.xmile ---- */
@@ -698,25 +645,25 @@ static void test_dim_elem(void **state)
     run_t r;
     run_file(EXAMPLES "dim_elem.xmile", &r);
     /* Season's elements in the columns are Low, High although Demand has them too */
-    assert_string_equal(sd_model_var_name(r.m, column(&r, "tariff[High,Low]")),
+    assert_string_equal(sd_model_var_name(r.m, tr_col(&r, "tariff[High,Low]")),
                         "tariff[High,Low]");
     for (int i = 0; i < r.nrows; i++) {
         double t = r.time[i];
-        assert_close(at(&r, i, "peak"), 23 + t / 10, 1e-12);
-        assert_close(at(&r, i, "off peak"), 11 + t / 10, 1e-12);
+        assert_close(tr_at(&r, i, "peak"), 23 + t / 10, 1e-12);
+        assert_close(tr_at(&r, i, "off peak"), 11 + t / 10, 1e-12);
         for (int d = 1; d <= 3; d++) {
             char name[64];
             snprintf(name, sizeof name, "high season[%s]", demand[d - 1]);
-            assert_close(at(&r, i, name), 20 + d + t / 10, 1e-12);
+            assert_close(tr_at(&r, i, name), 20 + d + t / 10, 1e-12);
             snprintf(name, sizeof name, "tariff[Low,%s]", demand[d - 1]);
-            assert_close(at(&r, i, name), 10 + d + t / 10, 1e-12);
+            assert_close(tr_at(&r, i, name), 10 + d + t / 10, 1e-12);
             snprintf(name, sizeof name, "bonus[High,%s]", demand[d - 1]);
-            assert_close(at(&r, i, name), d == 1 ? 5 : 1, 0);
+            assert_close(tr_at(&r, i, name), d == 1 ? 5 : 1, 0);
         }
-        assert_close(at(&r, i, "bonus total"), 10, 0);
-        assert_close(at(&r, i, "high low bonus"), 5, 0);
+        assert_close(tr_at(&r, i, "bonus total"), 10, 0);
+        assert_close(tr_at(&r, i, "high low bonus"), 5, 0);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- stock_element_init.xmile ---- */
@@ -739,17 +686,17 @@ static void test_stock_element_init(void **state)
     run_file(EXAMPLES "stock_element_init.xmile", &r);
     run_text(water_unrolled, -1, &u);
     assert_int_equal(assert_unrolled(&r, &u, 0), 0);
-    assert_close(at(&r, 0, "Water[Upper]"), 60, 0);
-    assert_close(at(&r, 0, "Water[Middle]"), 20, 0);
-    assert_close(at(&r, 0, "Water[Lower]"), 15, 0);
+    assert_close(tr_at(&r, 0, "Water[Upper]"), 60, 0);
+    assert_close(tr_at(&r, 0, "Water[Middle]"), 20, 0);
+    assert_close(tr_at(&r, 0, "Water[Lower]"), 15, 0);
     static const char *tank[] = {"Water[Upper]", "Water[Middle]", "Water[Lower]"};
     static const double w0[] = {60, 20, 15};
     for (int i = 0; i < r.nrows; i++)
         for (int k = 0; k < 3; k++) /* RK4 with DT 1/8 against the exact exponential */
-            assert_near(at(&r, i, tank[k]), 10 + (w0[k] - 10) * exp(-r.time[i] / 4), 1e-7,
+            assert_near(tr_at(&r, i, tank[k]), 10 + (w0[k] - 10) * exp(-r.time[i] / 4), 1e-7,
                         tank[k], r.time[i]);
-    run_free(&r);
-    run_free(&u);
+    tr_free(&r);
+    tr_free(&u);
 }
 
 /* ---- module_array.xmile ---- */
@@ -773,22 +720,22 @@ static void test_module_array(void **state)
             char east[64], west[64];
             snprintf(east, sizeof east, "East plant.backlog[%s]", line[k]);
             snprintf(west, sizeof west, "West plant.backlog[%s]", line[k]);
-            assert_near(at(&r, i, east), b[k], 1e-12, east, t);
+            assert_near(tr_at(&r, i, east), b[k], 1e-12, east, t);
             /* each instance has its own stock: West, fed twice the demand, is exactly twice */
-            assert_true(at(&r, i, west) == 2 * at(&r, i, east));
+            assert_true(tr_at(&r, i, west) == 2 * tr_at(&r, i, east));
             /* the arrayed input, and an arrayed variable of a module read outside it */
             snprintf(east, sizeof east, "East plant.share[%s]", line[k]);
-            assert_true(at(&r, i, east) == share[k]);
+            assert_true(tr_at(&r, i, east) == share[k]);
             snprintf(west, sizeof west, "west shipments[%s]", line[k]);
-            assert_near(at(&r, i, west), 2 * b[k] / (k + 1), 1e-12, west, t);
+            assert_near(tr_at(&r, i, west), 2 * b[k] / (k + 1), 1e-12, west, t);
             total += b[k];
         }
-        assert_near(at(&r, i, "East plant.total backlog"), total, 1e-12, "total", t);
-        assert_near(at(&r, i, "all backlog"), 3 * total, 1e-12, "all backlog", t);
+        assert_near(tr_at(&r, i, "East plant.total backlog"), total, 1e-12, "total", t);
+        assert_near(tr_at(&r, i, "all backlog"), 3 * total, 1e-12, "all backlog", t);
         for (int k = 0; k < 3; k++)
             b[k] += dt * (demand * share[k] - b[k] / (k + 1));
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- macro_array.xmile: a macro with a stock, one instance per element ---- */
@@ -805,7 +752,7 @@ static void check_perceived(const run_t *r, const char *fmt)
         for (int m = 0; m < 3; m++) {
             char name[64];
             snprintf(name, sizeof name, fmt, market[m]);
-            assert_near(at(r, i, name), l[m], 1e-12, name, t);
+            assert_near(tr_at(r, i, name), l[m], 1e-12, name, t);
         }
         for (int m = 0; m < 3; m++) {
             double p = 100 + (t + dt / 2 > 2 ? 10.0 * (m + 1) : 0);
@@ -822,7 +769,7 @@ static void test_macro_array(void **state)
     run_t r;
     run_file(EXAMPLES "macro_array.xmile", &r);
     check_perceived(&r, "perceived price[%s]");
-    run_free(&r);
+    tr_free(&r);
 }
 
 #define MACRO_ELEMENT(e, t)                                                                  \
@@ -848,7 +795,7 @@ static void test_macro_per_element(void **state)
     run_t r;
     run_text(text, -1, &r);
     check_perceived(&r, "perceived[%s]");
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- smooth_delay_array.xmile: arrayed SMTH1 and DELAY1 ---- */
@@ -888,17 +835,17 @@ static void test_smooth_delay_array(void **state)
             double t = i * dt, x = 10 * (c + 1) + (t + dt / 2 > 1 ? 5 * (c + 1) : 0);
             char name[64];
             snprintf(name, sizeof name, "smoothed orders[%s]", ch[c]);
-            assert_near(at(&r, i, name), s, 1e-12, name, t);
+            assert_near(tr_at(&r, i, name), s, 1e-12, name, t);
             snprintf(name, sizeof name, "delayed orders[%s]", ch[c]);
-            assert_near(at(&r, i, name), s, 1e-12, name, t);
+            assert_near(tr_at(&r, i, name), s, 1e-12, name, t);
             snprintf(name, sizeof name, "started low[%s]", ch[c]);
-            assert_near(at(&r, i, name), low / lag[c], 1e-12, name, t);
+            assert_near(tr_at(&r, i, name), low / lag[c], 1e-12, name, t);
             s += dt * (x - s) / lag[c];
             low += dt * (x - low / lag[c]);
         }
     }
-    run_free(&r);
-    run_free(&u);
+    tr_free(&r);
+    tr_free(&u);
 }
 
 /* ---- every example that loads has a doc and loads without a warning ---- */
@@ -940,13 +887,13 @@ static void test_array_errors(void **state)
 {
     (void)state;
     /* a Dim.elem subscript in the other dimension's position */
-    assert_load_error(HEAD SPECS("Euler", 0, 1, 1)
-                      "<dimensions><dim name=\"S\"><elem name=\"Low\"/><elem name=\"High\"/>"
-                      "</dim><dim name=\"D\"><elem name=\"Low\"/><elem name=\"High\"/></dim>"
-                      "</dimensions>\n" VARS(
-                          "<aux name=\"t\"><dimensions><dim name=\"S\"/><dim name=\"D\"/>"
-                          "</dimensions><eqn>S + D</eqn></aux>\n" AUX("x", "t[D.High, S.Low]")),
-                      "unknown variable 'D.High'");
+    tm_load_fails(HEAD SPECS("Euler", 0, 1, 1)
+                  "<dimensions><dim name=\"S\"><elem name=\"Low\"/><elem name=\"High\"/>"
+                  "</dim><dim name=\"D\"><elem name=\"Low\"/><elem name=\"High\"/></dim>"
+                  "</dimensions>\n" VARS(
+                      "<aux name=\"t\"><dimensions><dim name=\"S\"/><dim name=\"D\"/>"
+                      "</dimensions><eqn>S + D</eqn></aux>\n" AUX("x", "t[D.High, S.Low]")),
+                  "unknown variable 'D.High'");
 }
 
 int main(void)

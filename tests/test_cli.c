@@ -7,23 +7,15 @@
  */
 #include "testutil.h"
 
-#include <dirent.h>
 #include <errno.h>
-#include <fcntl.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
-#ifndef SIMPLE_SOURCE_DIR
-#define SIMPLE_SOURCE_DIR "."
-#endif
-#ifndef SIMPLE_BINARY
-#define SIMPLE_BINARY "simple"
-#endif
+#include "clirun.h"
 
 #define TEACUP "models/examples/teacup.xmile" /* relative to SIMPLE_SOURCE_DIR */
 #define SIR "models/examples/sir.xmile"
@@ -32,134 +24,39 @@
 
 /* ---- processes ---- */
 
-/* A test's folders: io holds the captured streams, out is where results are written. */
+/* A test's folders: run->dir holds the captured streams, out is where results are written. */
 typedef struct {
-    char root[512]; /* the mkdtemp folder */
-    char io[600];   /* root/io */
-    char out[600];  /* root/out: must hold only what the test expects */
+    cr_run *run;   /* the last run of simple, from the source folder unless a test says */
+    char out[600]; /* run->dir/out: must hold only what the test expects */
 } scratch;
-
-/* A finished `simple` process. */
-typedef struct {
-    int status;  /* exit status, or 128 + signal */
-    char *out;   /* stdout (malloc'd) */
-    char *err;   /* stderr (malloc'd) */
-} proc;
-
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 4096, n = 0, k;
-    char *buf = malloc(cap);
-    while (buf && (k = fread(buf + n, 1, cap - n - 1, f)) > 0) {
-        n += k;
-        if (cap - n < 2) {
-            char *nb = realloc(buf, cap * 2);
-            if (!nb) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-    }
-    fclose(f);
-    if (buf)
-        buf[n] = '\0';
-    return buf;
-}
-
-static void write_text(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "w");
-    assert_non_null(f);
-    fputs(text, f);
-    assert_int_equal(fclose(f), 0);
-}
-
-static void scratch_new(scratch *s)
-{
-    const char *t = getenv("TMPDIR");
-    snprintf(s->root, sizeof s->root, "%s/simple-cli-XXXXXX", t && *t ? t : "/tmp");
-    assert_non_null(mkdtemp(s->root));
-    snprintf(s->io, sizeof s->io, "%s/io", s->root);
-    snprintf(s->out, sizeof s->out, "%s/out", s->root);
-    assert_int_equal(mkdir(s->io, 0700), 0);
-    assert_int_equal(mkdir(s->out, 0700), 0);
-}
-
-static void rm_dir(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d)
-        return;
-    struct dirent *e;
-    char p[1200];
-    while ((e = readdir(d))) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
-        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
-        unlink(p);
-    }
-    closedir(d);
-    rmdir(dir);
-}
-
-static void scratch_free(scratch *s)
-{
-    rm_dir(s->io);
-    rm_dir(s->out);
-    rmdir(s->root);
-}
 
 /* Every test gets its own scratch folders, removed even when the test fails. */
 static int setup(void **state)
 {
-    scratch *s = malloc(sizeof *s);
-    if (!s)
+    scratch *s = calloc(1, sizeof *s);
+    if (!s || !(s->run = cr_new("cli"))) {
+        free(s);
         return -1;
-    scratch_new(s);
+    }
+    s->run->cwd = SIMPLE_SOURCE_DIR;
+    s->run->timeout = 10;
+    snprintf(s->out, sizeof s->out, "%s/out", s->run->dir);
     *state = s;
-    return 0;
+    return mkdir(s->out, 0700);
 }
 
 static int teardown(void **state)
 {
-    scratch_free(*state);
-    free(*state);
-    return 0;
-}
-
-/* The names in dir, sorted, one a line ("" when empty); malloc'd. */
-static char *list_dir(const char *dir)
-{
-    struct dirent **names;
-    int n = scandir(dir, &names, NULL, alphasort);
-    assert_true(n >= 0);
-    size_t len = 1;
-    for (int i = 0; i < n; i++)
-        len += strlen(names[i]->d_name) + 1;
-    char *s = malloc(len);
-    assert_non_null(s);
-    s[0] = '\0';
-    for (int i = 0; i < n; i++) {
-        if (strcmp(names[i]->d_name, ".") != 0 && strcmp(names[i]->d_name, "..") != 0) {
-            strcat(s, names[i]->d_name);
-            strcat(s, "\n");
-        }
-        free(names[i]);
-    }
-    free(names);
-    return s;
+    scratch *s = *state;
+    int rc = cr_free(s->run);
+    free(s);
+    return rc;
 }
 
 /* The output folder holds exactly `want` (names, one a line). */
 static void assert_out_holds(const scratch *s, const char *want)
 {
-    char *got = list_dir(s->out);
+    char *got = cr_list(s->out);
     if (strcmp(got, want) != 0) {
         print_error("output folder holds\n%s---- expected\n%s----\n", got, want);
         fail();
@@ -167,98 +64,8 @@ static void assert_out_holds(const scratch *s, const char *want)
     free(got);
 }
 
-/* Starts SIMPLE_BINARY with args (NULL-terminated) in folder cwd (NULL: the source folder),
- * stdout and stderr going to files in s->io. */
-static pid_t spawn_simple(const scratch *s, const char *cwd, const char *const *args)
-{
-    char outp[700], errp[700];
-    snprintf(outp, sizeof outp, "%s/stdout", s->io);
-    snprintf(errp, sizeof errp, "%s/stderr", s->io);
-    const char *argv[40];
-    int n = 0;
-    argv[n++] = SIMPLE_BINARY;
-    while (n < 39 && args[n - 1]) {
-        argv[n] = args[n - 1];
-        n++;
-    }
-    argv[n] = NULL;
-    fflush(stdout);
-    fflush(stderr);
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        int fo = open(outp, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        int fe = open(errp, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        if (fo < 0 || fe < 0 || chdir(cwd ? cwd : SIMPLE_SOURCE_DIR) != 0)
-            _exit(127);
-        dup2(fo, 1);
-        dup2(fe, 2);
-        close(fo);
-        close(fe);
-        execv(SIMPLE_BINARY, (char *const *)argv);
-        _exit(127);
-    }
-    return pid;
-}
-
-/* Waits for pid (killing it after `seconds`, which fails the test) and reads its streams. */
-static void finish_simple(const scratch *s, pid_t pid, double seconds, proc *p)
-{
-    int st = 0;
-    struct timespec tick = {0, 1000000};
-    for (long waited = 0;; waited++) {
-        pid_t r = waitpid(pid, &st, WNOHANG);
-        if (r == pid)
-            break;
-        assert_true(r == 0);
-        if (waited > (long)(seconds * 1000)) {
-            kill(pid, SIGKILL);
-            waitpid(pid, &st, 0);
-            print_error("simple did not finish in %g s\n", seconds);
-            fail();
-        }
-        nanosleep(&tick, NULL);
-    }
-    char path[700];
-    p->status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    snprintf(path, sizeof path, "%s/stdout", s->io);
-    p->out = slurp(path);
-    unlink(path);
-    snprintf(path, sizeof path, "%s/stderr", s->io);
-    p->err = slurp(path);
-    unlink(path);
-    assert_non_null(p->out);
-    assert_non_null(p->err);
-}
-
-static void run_in(const scratch *s, const char *cwd, const char *const *args, proc *p)
-{
-    finish_simple(s, spawn_simple(s, cwd, args), 10, p);
-}
-
-#define RUN(s, p, ...)                                                                       \
-    do {                                                                                     \
-        const char *args_[] = {__VA_ARGS__, NULL};                                           \
-        run_in((s), NULL, args_, (p));                                                       \
-    } while (0)
-
-static void proc_free(proc *p)
-{
-    free(p->out);
-    free(p->err);
-    p->out = p->err = NULL;
-}
-
-/* Exit status `status`, and stderr exactly `err` when err is not NULL. */
-static void assert_proc(const proc *p, int status, const char *err)
-{
-    if (p->status != status || (err && strcmp(p->err, err) != 0)) {
-        print_error("exit status %d (expected %d)\n---- stderr\n%s---- expected stderr\n%s"
-                    "---- stdout\n%s----\n",
-                    p->status, status, p->err, err ? err : "(any)\n", p->out);
-        fail();
-    }
-}
+/* Runs simple with the arguments written out (as cr_do), from the source folder. */
+#define RUN(s, ...) CR_DO((s)->run, SIMPLE_BINARY, NULL, __VA_ARGS__)
 
 static int starts_with(const char *s, const char *prefix)
 {
@@ -280,7 +87,7 @@ typedef struct {
  * reads it, every row as long as the header. */
 static void read_table(const char *path, char sep, table *t)
 {
-    char *text = slurp(path);
+    char *text = cr_slurp(path);
     if (!text) {
         print_error("no output file %s\n", path);
         fail();
@@ -335,10 +142,9 @@ static void run_table(const scratch *s, const char *name, char sep, table *t, co
     char out[700];
     snprintf(out, sizeof out, "%s/%s", s->out, name);
     const char *args[] = {"run", TEACUP, "-o", out, a1, a2, a3, a4, a5, a6, a7, a8, NULL};
-    proc p;
-    run_in(s, NULL, args, &p);
-    assert_proc(&p, 0, "");
-    proc_free(&p);
+    const cr_run *p = s->run;
+    cr_do(s->run, SIMPLE_BINARY, NULL, args);
+    cr_expect(p, 0, "");
     read_table(out, sep, t);
     unlink(out);
 }
@@ -377,90 +183,73 @@ static void test_help(void **state)
     };
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
         const char *args[] = {cmds[i][0], cmds[i][1], NULL};
-        proc p;
-        run_in(s, NULL, args, &p);
-        assert_proc(&p, 0, "");
-        if (!starts_with(p.out, cmds[i][2])) {
+        const cr_run *p = s->run;
+        cr_do(s->run, SIMPLE_BINARY, NULL, args);
+        cr_expect(p, 0, "");
+        if (!starts_with(p->out, cmds[i][2])) {
             print_error("simple %s %s printed\n%s", cmds[i][0], cmds[i][1] ? cmds[i][1] : "",
-                        p.out);
+                        p->out);
             fail();
         }
-        proc_free(&p);
     }
     /* run's help names every option of the contract. */
-    proc p;
-    RUN(s, &p, "run", "--help");
+    const cr_run *p = s->run;
+    RUN(s, "run", "--help");
     static const char *const opts[] = {"-o OUT", "--vars", "--set", "--gf", "--start", "--stop",
                                        "--dt", "--saveper", "--method", "--seed"};
     for (size_t i = 0; i < sizeof opts / sizeof opts[0]; i++)
-        if (!strstr(p.out, opts[i])) {
+        if (!strstr(p->out, opts[i])) {
             print_error("simple run --help does not mention %s\n", opts[i]);
             fail();
         }
-    proc_free(&p);
 }
 
 static void test_usage_errors(void **state)
 {
     const scratch *s = *state;
-    proc p;
+    const cr_run *p = s->run;
     const char *none[] = {NULL};
-    run_in(s, NULL, none, &p);
-    assert_proc(&p, 2, NULL);
-    assert_true(starts_with(p.err, "usage: simple COMMAND"));
-    proc_free(&p);
+    cr_do(s->run, SIMPLE_BINARY, NULL, none);
+    cr_expect(p, 2, NULL);
+    assert_true(starts_with(p->err, "usage: simple COMMAND"));
 
-    RUN(s, &p, "frobnicate");
-    assert_proc(&p, 2, NULL);
-    assert_true(starts_with(p.err, "simple: error: unknown command 'frobnicate'\nusage:"));
-    proc_free(&p);
+    RUN(s, "frobnicate");
+    cr_expect(p, 2, NULL);
+    assert_true(starts_with(p->err, "simple: error: unknown command 'frobnicate'\nusage:"));
 
-    RUN(s, &p, "run", TEACUP, "--frob");
-    assert_proc(&p, 2, "simple: error: run: unknown option '--frob' (see simple run --help)\n");
-    proc_free(&p);
-    RUN(s, &p, "info", "--frob", TEACUP);
-    assert_proc(&p, 2, "simple: error: info: unknown option '--frob'\n");
-    proc_free(&p);
+    RUN(s, "run", TEACUP, "--frob");
+    cr_expect(p, 2, "simple: error: run: unknown option '--frob' (see simple run --help)\n");
+    RUN(s, "info", "--frob", TEACUP);
+    cr_expect(p, 2, "simple: error: info: unknown option '--frob'\n");
 
-    RUN(s, &p, "run");
-    assert_proc(&p, 2, "simple: error: run: no model given (see simple run --help)\n");
-    proc_free(&p);
-    RUN(s, &p, "info");
-    assert_proc(&p, 2, "simple: error: info: no model given (see simple info --help)\n");
-    proc_free(&p);
-    RUN(s, &p, "check");
-    assert_proc(&p, 2, NULL);
-    assert_true(starts_with(p.err, "usage: simple check"));
-    proc_free(&p);
+    RUN(s, "run");
+    cr_expect(p, 2, "simple: error: run: no model given (see simple run --help)\n");
+    RUN(s, "info");
+    cr_expect(p, 2, "simple: error: info: no model given (see simple info --help)\n");
+    RUN(s, "check");
+    cr_expect(p, 2, NULL);
+    assert_true(starts_with(p->err, "usage: simple check"));
 
-    RUN(s, &p, "run", "models/examples/no_such_model.xmile");
-    assert_proc(&p, 2, "models/examples/no_such_model.xmile: error: cannot open file: "
-                       "No such file or directory\n");
-    proc_free(&p);
-    RUN(s, &p, "check", "models/examples/no_such_model.xmile");
-    assert_proc(&p, 2, "models/examples/no_such_model.xmile: error: cannot open file: "
-                       "No such file or directory\n");
-    proc_free(&p);
+    RUN(s, "run", "models/examples/no_such_model.xmile");
+    cr_expect(p, 2, "models/examples/no_such_model.xmile: error: cannot open file: "
+                    "No such file or directory\n");
+    RUN(s, "check", "models/examples/no_such_model.xmile");
+    cr_expect(p, 2, "models/examples/no_such_model.xmile: error: cannot open file: "
+                    "No such file or directory\n");
 
-    RUN(s, &p, "run", TEACUP, "-o");
-    assert_proc(&p, 2, "simple: error: run: option -o needs a value\n");
-    proc_free(&p);
-    RUN(s, &p, "run", TEACUP, "--dt", "fast");
-    assert_proc(&p, 2, "simple: error: run: --dt needs a number, not 'fast'\n");
-    proc_free(&p);
-    RUN(s, &p, "run", TEACUP, "--method", "leapfrog");
-    assert_proc(&p, 2, NULL);
-    assert_true(starts_with(p.err, "simple: error: run: unknown method 'leapfrog' (euler, "));
-    proc_free(&p);
-    RUN(s, &p, "run", TEACUP, "--dt", "0");
-    assert_proc(&p, 2, NULL);
-    proc_free(&p);
-    RUN(s, &p, "run", TEACUP, "--start", "10", "--stop", "5");
-    assert_proc(&p, 2, NULL);
-    proc_free(&p);
-    RUN(s, &p, "run", TEACUP, TEACUP);
-    assert_proc(&p, 2, NULL);
-    proc_free(&p);
+    RUN(s, "run", TEACUP, "-o");
+    cr_expect(p, 2, "simple: error: run: option -o needs a value\n");
+    RUN(s, "run", TEACUP, "--dt", "fast");
+    cr_expect(p, 2, "simple: error: run: --dt needs a number, not 'fast'\n");
+    RUN(s, "run", TEACUP, "--method", "leapfrog");
+    cr_expect(p, 2, NULL);
+    assert_true(starts_with(p->err, "simple: error: run: unknown method 'leapfrog' (euler, "));
+    RUN(s, "run", TEACUP, "--dt", "0");
+    cr_expect(p, 2, NULL);
+    RUN(s, "run", TEACUP, "--start", "10", "--stop", "5");
+    cr_expect(p, 2, NULL);
+    RUN(s, "run", TEACUP, TEACUP);
+    cr_expect(p, 2, NULL);
 }
 
 /* ---- simple run ---- */
@@ -471,13 +260,12 @@ static void test_run_teacup_euler(void **state)
     const scratch *s = *state;
     char out[700], summary[1200];
     snprintf(out, sizeof out, "%s/teacup.csv", s->out);
-    proc p;
-    RUN(s, &p, "run", TEACUP, "-o", out);
-    assert_proc(&p, 0, "");
+    const cr_run *p = s->run;
+    RUN(s, "run", TEACUP, "-o", out);
+    cr_expect(p, 0, "");
     snprintf(summary, sizeof summary, "%s: 241 rows of 4 variables, time 0 to 30 (euler) -> %s\n",
              TEACUP, out);
-    assert_string_equal(p.out, summary);
-    proc_free(&p);
+    assert_string_equal(p->out, summary);
 
     table t;
     read_table(out, ',', &t);
@@ -494,7 +282,7 @@ static void test_run_teacup_euler(void **state)
         temp = teacup_step(BY_EULER, temp, 0.125, 70, 10);
     }
     /* The user guide's first two rows, digit for digit. */
-    char *text = slurp(out);
+    char *text = cr_slurp(out);
     assert_true(starts_with(text, TEACUP_HEADER "\n0,180,11,70,10\n0.125,178.625,10.8625,70,10\n"));
     free(text);
 
@@ -514,10 +302,10 @@ static void test_run_default_output(void **state)
 {
     const scratch *s = *state;
     const char *args[] = {"run", SIMPLE_SOURCE_DIR "/" TEACUP, "--stop", "1", NULL};
-    proc p;
-    run_in(s, s->out, args, &p);
-    assert_proc(&p, 0, "");
-    proc_free(&p);
+    const cr_run *p = s->run;
+    s->run->cwd = s->out;
+    cr_do(s->run, SIMPLE_BINARY, NULL, args);
+    cr_expect(p, 0, "");
     assert_out_holds(s, "teacup.csv\n");
     char path[700];
     snprintf(path, sizeof path, "%s/teacup.csv", s->out);
@@ -564,10 +352,9 @@ static void test_run_vars(void **state)
 
     char out[700];
     snprintf(out, sizeof out, "%s/v.csv", s->out);
-    proc p;
-    RUN(s, &p, "run", TEACUP, "-o", out, "--vars", "Teacup Temperature,Tea Temperature");
-    assert_proc(&p, 2, "simple: error: run: --vars: no variable 'Tea Temperature' in the model\n");
-    proc_free(&p);
+    const cr_run *p = s->run;
+    RUN(s, "run", TEACUP, "-o", out, "--vars", "Teacup Temperature,Tea Temperature");
+    cr_expect(p, 2, "simple: error: run: --vars: no variable 'Tea Temperature' in the model\n");
     assert_out_holds(s, "");
 }
 
@@ -590,23 +377,19 @@ static void test_run_set(void **state)
 
     char out[700];
     snprintf(out, sizeof out, "%s/set.csv", s->out);
-    proc p;
-    RUN(s, &p, "run", TEACUP, "-o", out, "--set", "Heat Loss to Room=5");
-    assert_proc(&p, 2, TEACUP ":24:13: error: in 'Heat Loss to Room': --set: not a constant (its "
-                       "equation is '(Teacup_Temperature - Room_Temperature) / "
-                       "Characteristic_Time')\n");
-    proc_free(&p);
-    RUN(s, &p, "run", TEACUP, "-o", out, "--set", "Sugar=2");
-    assert_proc(&p, 2, NULL);
-    assert_non_null(strstr(p.err, "'Sugar'"));
-    proc_free(&p);
-    RUN(s, &p, "run", TEACUP, "-o", out, "--set", "Characteristic Time=short");
-    assert_proc(&p, 2, "simple: error: run: --set Characteristic Time: 'short' is not a "
-                       "number\n");
-    proc_free(&p);
-    RUN(s, &p, "run", TEACUP, "-o", out, "--set", "Characteristic Time");
-    assert_proc(&p, 2, NULL);
-    proc_free(&p);
+    const cr_run *p = s->run;
+    RUN(s, "run", TEACUP, "-o", out, "--set", "Heat Loss to Room=5");
+    cr_expect(p, 2, TEACUP ":24:13: error: in 'Heat Loss to Room': --set: not a constant (its "
+                    "equation is '(Teacup_Temperature - Room_Temperature) / "
+                    "Characteristic_Time')\n");
+    RUN(s, "run", TEACUP, "-o", out, "--set", "Sugar=2");
+    cr_expect(p, 2, NULL);
+    assert_non_null(strstr(p->err, "'Sugar'"));
+    RUN(s, "run", TEACUP, "-o", out, "--set", "Characteristic Time=short");
+    cr_expect(p, 2, "simple: error: run: --set Characteristic Time: 'short' is not a "
+                    "number\n");
+    RUN(s, "run", TEACUP, "-o", out, "--set", "Characteristic Time");
+    cr_expect(p, 2, NULL);
     assert_out_holds(s, "");
 }
 
@@ -702,11 +485,10 @@ static void test_run_gf(void **state)
     const scratch *s = *state;
     char out[700];
     snprintf(out, sizeof out, "%s/sir.csv", s->out);
-    proc p;
-    RUN(s, &p, "run", SIR, "-o", out, "--gf", "Contact Rate=tests/data/cli/contact_rate_linear.csv",
+    const cr_run *p = s->run;
+    RUN(s, "run", SIR, "-o", out, "--gf", "Contact Rate=tests/data/cli/contact_rate_linear.csv",
         "--vars", "Contact Rate,Reproduction Number", "--saveper", "10");
-    assert_proc(&p, 0, "");
-    proc_free(&p);
+    cr_expect(p, 0, "");
     table t;
     read_table(out, ',', &t);
     assert_string_equal(t.header, "time,Contact Rate,Reproduction Number");
@@ -720,9 +502,8 @@ static void test_run_gf(void **state)
     table_free(&t);
 
     /* Without --gf the model's own curve: 8 contacts a day at the start. */
-    RUN(s, &p, "run", SIR, "-o", out, "--vars", "Contact Rate", "--stop", "0");
-    assert_proc(&p, 0, "");
-    proc_free(&p);
+    RUN(s, "run", SIR, "-o", out, "--vars", "Contact Rate", "--stop", "0");
+    cr_expect(p, 0, "");
     read_table(out, ',', &t);
     assert_int_equal(t.nrows, 1);
     assert_close(t.rows[0][1], 8, 0);
@@ -736,27 +517,22 @@ static void test_run_gf_bad(void **state)
     const scratch *s = *state;
     char out[700];
     snprintf(out, sizeof out, "%s/sir.csv", s->out);
-    proc p;
-    RUN(s, &p, "run", SIR, "-o", out, "--gf", "Contact Rate=tests/data/cli/gf_not_a_number.csv");
-    assert_proc(&p, 2, "tests/data/cli/gf_not_a_number.csv:4:4: error: expected a number, "
-                       "found 'abc'\n");
-    proc_free(&p);
-    RUN(s, &p, "run", SIR, "-o", out, "--gf", "Contact Rate=tests/data/cli/gf_decreasing_x.csv");
-    assert_proc(&p, 2, "tests/data/cli/gf_decreasing_x.csv:5:1: error: x must increase from "
-                       "point to point (40 after 50)\n");
-    proc_free(&p);
-    RUN(s, &p, "run", SIR, "-o", out, "--gf", "Contact Rate=tests/data/cli/no_such_file.csv");
-    assert_proc(&p, 2, "tests/data/cli/no_such_file.csv: error: cannot open file: No such file "
-                       "or directory\n");
-    proc_free(&p);
-    RUN(s, &p, "run", SIR, "-o", out, "--gf",
+    const cr_run *p = s->run;
+    RUN(s, "run", SIR, "-o", out, "--gf", "Contact Rate=tests/data/cli/gf_not_a_number.csv");
+    cr_expect(p, 2, "tests/data/cli/gf_not_a_number.csv:4:4: error: expected a number, "
+                    "found 'abc'\n");
+    RUN(s, "run", SIR, "-o", out, "--gf", "Contact Rate=tests/data/cli/gf_decreasing_x.csv");
+    cr_expect(p, 2, "tests/data/cli/gf_decreasing_x.csv:5:1: error: x must increase from "
+                    "point to point (40 after 50)\n");
+    RUN(s, "run", SIR, "-o", out, "--gf", "Contact Rate=tests/data/cli/no_such_file.csv");
+    cr_expect(p, 2, "tests/data/cli/no_such_file.csv: error: cannot open file: No such file "
+                    "or directory\n");
+    RUN(s, "run", SIR, "-o", out, "--gf",
         "Infectivity=tests/data/cli/contact_rate_linear.csv");
-    assert_proc(&p, 2, NULL);
-    assert_non_null(strstr(p.err, "'Infectivity' is not a graphical function"));
-    proc_free(&p);
-    RUN(s, &p, "run", SIR, "-o", out, "--gf", "Contact Rate");
-    assert_proc(&p, 2, "simple: error: run: --gf needs NAME=VALUE, not 'Contact Rate'\n");
-    proc_free(&p);
+    cr_expect(p, 2, NULL);
+    assert_non_null(strstr(p->err, "'Infectivity' is not a graphical function"));
+    RUN(s, "run", SIR, "-o", out, "--gf", "Contact Rate");
+    cr_expect(p, 2, "simple: error: run: --gf needs NAME=VALUE, not 'Contact Rate'\n");
     assert_out_holds(s, "");
 }
 
@@ -767,42 +543,38 @@ static void test_run_quoted_names(void **state)
     const scratch *s = *state;
     char out[700];
     snprintf(out, sizeof out, "%s/q.csv", s->out);
-    proc p;
-    RUN(s, &p, "run", "tests/data/cli/quoted_names.xmile", "-o", out);
-    assert_proc(&p, 0, "");
-    proc_free(&p);
-    char *text = slurp(out);
+    const cr_run *p = s->run;
+    RUN(s, "run", "tests/data/cli/quoted_names.xmile", "-o", out);
+    cr_expect(p, 0, "");
+    char *text = cr_slurp(out);
     assert_string_equal(text, "time,\"Cost, per unit\",\"The \"\"best\"\" guess\",Plain\n"
                               "0,2.5,0,1\n1,2.5,2,1\n2,2.5,4,1\n");
     free(text);
     unlink(out);
 
     snprintf(out, sizeof out, "%s/q.tsv", s->out);
-    RUN(s, &p, "run", "tests/data/cli/quoted_names.xmile", "-o", out);
-    assert_proc(&p, 0, "");
-    proc_free(&p);
-    text = slurp(out);
+    RUN(s, "run", "tests/data/cli/quoted_names.xmile", "-o", out);
+    cr_expect(p, 0, "");
+    text = cr_slurp(out);
     assert_true(starts_with(text, "time\tCost, per unit\t\"The \"\"best\"\" guess\"\tPlain\n"));
     free(text);
     unlink(out);
 
     snprintf(out, sizeof out, "%s/q.csv", s->out);
-    RUN(s, &p, "run", "tests/data/cli/quoted_names.xmile", "-o", out, "--vars",
+    RUN(s, "run", "tests/data/cli/quoted_names.xmile", "-o", out, "--vars",
         " \"The \"\"best\"\" guess\" , plain,\"Cost, per unit\"", "--set", "Cost, per unit=4");
-    assert_proc(&p, 0, "");
-    proc_free(&p);
-    text = slurp(out);
+    cr_expect(p, 0, "");
+    text = cr_slurp(out);
     assert_string_equal(text, "time,\"The \"\"best\"\" guess\",Plain,\"Cost, per unit\"\n"
                               "0,0,1,4\n1,2,1,4\n2,4,1,4\n");
     free(text);
     unlink(out);
 
     /* Unquoted, the comma splits the name. */
-    RUN(s, &p, "run", "tests/data/cli/quoted_names.xmile", "-o", out, "--vars",
+    RUN(s, "run", "tests/data/cli/quoted_names.xmile", "-o", out, "--vars",
         "Cost, per unit");
-    assert_proc(&p, 2, "simple: error: run: --vars: no variable 'Cost' in the model\n"
-                       "simple: error: run: --vars: no variable 'per unit' in the model\n");
-    proc_free(&p);
+    cr_expect(p, 2, "simple: error: run: --vars: no variable 'Cost' in the model\n"
+                    "simple: error: run: --vars: no variable 'per unit' in the model\n");
     assert_out_holds(s, "");
 }
 
@@ -828,10 +600,10 @@ static int line_index(const char *text, const char *line, int from)
 static void test_info(void **state)
 {
     const scratch *s = *state;
-    proc p;
-    RUN(s, &p, "info", SIR);
-    assert_proc(&p, 0, "");
-    const char *o = p.out;
+    const cr_run *p = s->run;
+    RUN(s, "info", SIR);
+    cr_expect(p, 0, "");
+    const char *o = p->out;
     /* Every variable with its kind, as written in the model. */
     static const char *const vars[] = {
         "  stock  Susceptible [people] = Total_Population - Initial_Infected",
@@ -878,17 +650,16 @@ static void test_info(void **state)
     int cr = line_index(o, "  1. Contact Rate", step), inf = line_index(o, "  2. Infection", step);
     assert_true(cr == step + 1 && inf == step + 2);
     assert_true(strstr(o + (strstr(o, "per-step order:") - o), "Total Population") == NULL);
-    proc_free(&p);
 }
 
 static void test_info_program(void **state)
 {
     const scratch *s = *state;
-    proc p;
-    RUN(s, &p, "info", "--program", TEACUP);
-    assert_proc(&p, 0, "");
+    const cr_run *p = s->run;
+    RUN(s, "info", "--program", TEACUP);
+    cr_expect(p, 0, "");
     /* After the description, one instruction a line: an index and an upper-case opcode. */
-    const char *prog = strstr(p.out, "\n\n;");
+    const char *prog = strstr(p->out, "\n\n;");
     assert_non_null(prog);
     int instructions = 0, stores_teacup = 0;
     for (const char *l = prog + 1; *l;) {
@@ -907,29 +678,25 @@ static void test_info_program(void **state)
     assert_true(instructions >= 5);
     assert_true(stores_teacup >= 1);
     /* Without --program, no instructions. */
-    proc q;
-    RUN(s, &q, "info", TEACUP);
-    assert_proc(&q, 0, "");
-    assert_null(strstr(q.out, "STORE"));
-    assert_true(strlen(q.out) < strlen(p.out));
-    proc_free(&q);
-    proc_free(&p);
+    size_t with_program = strlen(p->out);
+    RUN(s, "info", TEACUP);
+    cr_expect(p, 0, "");
+    assert_null(strstr(p->out, "STORE"));
+    assert_true(strlen(p->out) < with_program);
 }
 
 static void test_check(void **state)
 {
     const scratch *s = *state;
-    proc p;
-    RUN(s, &p, "check", TEACUP);
-    assert_proc(&p, 0, "");
-    assert_string_equal(p.out, TEACUP ": ok, 4 variables\n");
-    proc_free(&p);
+    const cr_run *p = s->run;
+    RUN(s, "check", TEACUP);
+    cr_expect(p, 0, "");
+    assert_string_equal(p->out, TEACUP ": ok, 4 variables\n");
     /* Several models: each gets its line; one bad model makes the status 2. */
-    RUN(s, &p, "check", TEACUP, SIR, "tests/data/bad/unknown_variable.xmile");
-    assert_proc(&p, 2, "tests/data/bad/unknown_variable.xmile:15:42: error: in 'Heat Loss': "
-                       "unknown variable 'Outside_Temp'\n");
-    assert_string_equal(p.out, TEACUP ": ok, 4 variables\n" SIR ": ok, 11 variables\n");
-    proc_free(&p);
+    RUN(s, "check", TEACUP, SIR, "tests/data/bad/unknown_variable.xmile");
+    cr_expect(p, 2, "tests/data/bad/unknown_variable.xmile:15:42: error: in 'Heat Loss': "
+                    "unknown variable 'Outside_Temp'\n");
+    assert_string_equal(p->out, TEACUP ": ok, 4 variables\n" SIR ": ok, 11 variables\n");
 }
 
 /* ---- runs that must leave no file ---- */
@@ -941,28 +708,29 @@ static void test_run_interrupted(void **state)
     char out[700];
     snprintf(out, sizeof out, "%s/long.csv", s->out);
     const char *args[] = {"run", "tests/data/cli/long_run.xmile", "-o", out, NULL};
-    pid_t pid = spawn_simple(s, NULL, args);
+    pid_t pid = cr_spawn(s->run, SIMPLE_BINARY, NULL, args);
+    assert_true(pid >= 0);
     struct timespec wait = {0, 300000000};
     nanosleep(&wait, NULL);
     /* By now the run is writing its temporary file beside the output. */
-    char *during = list_dir(s->out);
+    char *during = cr_list(s->out);
     kill(pid, SIGINT);
-    proc p;
-    finish_simple(s, pid, 5, &p);
-    if (p.status == 0) {
+    s->run->timeout = 5;
+    cr_assert_ran(s->run, cr_finish(s->run, pid));
+    const cr_run *p = s->run;
+    if (p->status == 0) {
         print_error("an interrupted run exited 0\n");
         fail();
     }
-    if (p.status == 1 &&
-        !strstr(p.err, "tests/data/cli/long_run.xmile: error: interrupted at time ")) {
-        print_error("stderr: %s", p.err);
+    if (p->status == 1 &&
+        !strstr(p->err, "tests/data/cli/long_run.xmile: error: interrupted at time ")) {
+        print_error("stderr: %s", p->err);
         fail();
     }
     if (!starts_with(during, "long.csv.tmp"))
         print_message("note: no temporary file seen after 0.3 s (%s)\n", during);
     assert_out_holds(s, "");
     free(during);
-    proc_free(&p);
 }
 
 /* An existing output file is replaced only by a run that succeeds. */
@@ -972,30 +740,25 @@ static void test_run_keeps_old_output(void **state)
     char out[700];
     snprintf(out, sizeof out, "%s/result.csv", s->out);
     const char *old = "time,old\n0,1\n";
-    write_text(out, old);
-    proc p;
+    cr_put(out, old);
+    const cr_run *p = s->run;
     /* A run that fails (infinity at time 3), a bad model, a bad option, a bad --gf file. */
-    RUN(s, &p, "run", "tests/data/bad/division_by_zero_at_time_3.xmile", "-o", out);
-    assert_proc(&p, 1, NULL);
-    proc_free(&p);
-    RUN(s, &p, "run", "tests/data/bad/unknown_variable.xmile", "-o", out);
-    assert_proc(&p, 2, NULL);
-    proc_free(&p);
-    RUN(s, &p, "run", TEACUP, "-o", out, "--vars", "nothing");
-    assert_proc(&p, 2, NULL);
-    proc_free(&p);
-    RUN(s, &p, "run", SIR, "-o", out, "--gf", "Contact Rate=tests/data/cli/gf_decreasing_x.csv");
-    assert_proc(&p, 2, NULL);
-    proc_free(&p);
-    char *now = slurp(out);
+    RUN(s, "run", "tests/data/bad/division_by_zero_at_time_3.xmile", "-o", out);
+    cr_expect(p, 1, NULL);
+    RUN(s, "run", "tests/data/bad/unknown_variable.xmile", "-o", out);
+    cr_expect(p, 2, NULL);
+    RUN(s, "run", TEACUP, "-o", out, "--vars", "nothing");
+    cr_expect(p, 2, NULL);
+    RUN(s, "run", SIR, "-o", out, "--gf", "Contact Rate=tests/data/cli/gf_decreasing_x.csv");
+    cr_expect(p, 2, NULL);
+    char *now = cr_slurp(out);
     assert_string_equal(now, old);
     free(now);
     assert_out_holds(s, "result.csv\n");
 
     /* A run that succeeds replaces it. */
-    RUN(s, &p, "run", TEACUP, "-o", out, "--stop", "1");
-    assert_proc(&p, 0, "");
-    proc_free(&p);
+    RUN(s, "run", TEACUP, "-o", out, "--stop", "1");
+    cr_expect(p, 0, "");
     table t;
     read_table(out, ',', &t);
     assert_string_equal(t.header, TEACUP_HEADER);
@@ -1010,21 +773,18 @@ static void test_run_unwritable_output(void **state)
     const scratch *s = *state;
     char out[700], want[1200];
     snprintf(out, sizeof out, "%s/missing/result.csv", s->out);
-    proc p;
-    RUN(s, &p, "run", TEACUP, "-o", out);
+    const cr_run *p = s->run;
+    RUN(s, "run", TEACUP, "-o", out);
     snprintf(want, sizeof want, "%s: error: cannot write the output file: %s\n", out,
              strerror(ENOENT));
-    assert_proc(&p, 2, want);
-    proc_free(&p);
+    cr_expect(p, 2, want);
     /* A folder, or no name at all: refused before the run. */
-    RUN(s, &p, "run", TEACUP, "-o", s->out);
+    RUN(s, "run", TEACUP, "-o", s->out);
     snprintf(want, sizeof want, "%s: error: the output is a folder, not a file\n", s->out);
-    assert_proc(&p, 2, want);
-    assert_string_equal(p.out, "");
-    proc_free(&p);
-    RUN(s, &p, "run", TEACUP, "-o", "");
-    assert_proc(&p, 2, "simple: error: run: -o needs a file name\n");
-    proc_free(&p);
+    cr_expect(p, 2, want);
+    assert_string_equal(p->out, "");
+    RUN(s, "run", TEACUP, "-o", "");
+    cr_expect(p, 2, "simple: error: run: -o needs a file name\n");
     assert_out_holds(s, "");
 }
 

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "simple.h"
+#include "testmodel.h"
 
 #define NS "http://docs.oasis-open.org/xmile/ns/XMILE/v1.0"
 #define HEAD_VENDOR(vendor)                                                                  \
@@ -34,15 +35,7 @@ typedef tr_rows run_t; /* tests/rows.c keeps the rows */
 
 static sd_model *load(const char *text)
 {
-    sd_diags *d = sd_diags_new();
-    sd_model *m = NULL;
-    int rc = sd_model_load_buffer(text, strlen(text), "test.xmile", d, &m);
-    if (rc != SD_OK)
-        sd_diags_print(d, stderr);
-    assert_int_equal(rc, SD_OK);
-    assert_non_null(m);
-    sd_diags_free(d);
-    return m;
+    return tm_load_buffer(text, strlen(text), "test.xmile");
 }
 
 /* Runs s, appending its rows to r (which must have r->m set); returns the status. */
@@ -51,16 +44,6 @@ static int run_sim_rc(sd_sim *s, run_t *r, sd_diags *d)
     r->ncols = sd_model_var_count(r->m);
     r->nrows = 0;
     return sd_sim_run(s, tr_keep_row, r, d);
-}
-
-static void run_sim(sd_sim *s, run_t *r)
-{
-    sd_diags *d = sd_diags_new();
-    int rc = run_sim_rc(s, r, d);
-    if (rc != SD_OK)
-        sd_diags_print(d, stderr);
-    assert_int_equal(rc, SD_OK);
-    sd_diags_free(d);
 }
 
 /* Loads text and runs it with its own specs (method < 0) or with the given method. */
@@ -73,35 +56,11 @@ static void run_method(const char *text, int method, run_t *r)
     o.method = method;
     sd_sim *s = sd_sim_new(r->m, &o, NULL);
     assert_non_null(s);
-    run_sim(s, r);
+    tr_run(s, r);
     sd_sim_free(s);
 }
 
 static void run_text(const char *text, run_t *r) { run_method(text, -1, r); }
-
-static void run_free(run_t *r)
-{
-    sd_model_free(r->m);
-    free(r->time);
-    free(r->vals);
-    memset(r, 0, sizeof *r);
-}
-
-static int col(const run_t *r, const char *name)
-{
-    int c = sd_model_find_var(r->m, name);
-    if (c < 0)
-        print_error("no output column '%s'\n", name);
-    assert_true(c >= 0);
-    return c;
-}
-
-/* Value of `name` in row i. */
-static double at(const run_t *r, int i, const char *name)
-{
-    assert_true(i >= 0 && i < r->nrows);
-    return r->vals[(size_t)i * (size_t)r->ncols + (size_t)col(r, name)];
-}
 
 /* Whether some diagnostic contains text. */
 static int diags_have(const sd_diags *d, const char *text)
@@ -125,11 +84,11 @@ static void test_init_of_aux(void **state)
     for (int i = 0; i < r.nrows; i++) {
         double t = i;
         assert_close(r.time[i], t, 1e-12);
-        assert_close(at(&r, i, "x"), 2 * t + 1, 1e-12);
-        assert_close(at(&r, i, "ix"), 1, 0);
-        assert_close(at(&r, i, "twice"), 2 + 2 * t + 1, 1e-12);
+        assert_close(tr_at(&r, i, "x"), 2 * t + 1, 1e-12);
+        assert_close(tr_at(&r, i, "ix"), 1, 0);
+        assert_close(tr_at(&r, i, "twice"), 2 + 2 * t + 1, 1e-12);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* INIT of a stock is its initial value even as the stock grows; INIT(TIME) is the start. */
@@ -146,12 +105,12 @@ static void test_init_of_stock(void **state)
     for (int i = 0; i < r.nrows; i++) {
         double t = 2 + 0.5 * i;
         assert_close(r.time[i], t, 1e-12);
-        assert_close(at(&r, i, "s"), 3 + 2 * (t - 2), 1e-12);
-        assert_close(at(&r, i, "is"), 3, 0);
-        assert_close(at(&r, i, "it"), 2, 0);
-        assert_close(at(&r, i, "growth"), 2 * (t - 2), 1e-12);
+        assert_close(tr_at(&r, i, "s"), 3 + 2 * (t - 2), 1e-12);
+        assert_close(tr_at(&r, i, "is"), 3, 0);
+        assert_close(tr_at(&r, i, "it"), 2, 0);
+        assert_close(tr_at(&r, i, "growth"), 2 * (t - 2), 1e-12);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- PREVIOUS ---- */
@@ -169,12 +128,12 @@ static void test_previous_euler(void **state)
     assert_int_equal(r.nrows, 6);
     for (int i = 0; i < r.nrows; i++) {
         double t = 1 + i;
-        assert_close(at(&r, i, "x"), t * t, 1e-12);
-        assert_close(at(&r, i, "p"), i == 0 ? 1.0 : (t - 1) * (t - 1), 1e-12);
-        assert_close(at(&r, i, "pi"), i == 0 ? 42.0 : (t - 1) * (t - 1), 1e-12);
-        assert_close(at(&r, i, "pt"), i == 0 ? 1.0 : t - 1, 1e-12);
+        assert_close(tr_at(&r, i, "x"), t * t, 1e-12);
+        assert_close(tr_at(&r, i, "p"), i == 0 ? 1.0 : (t - 1) * (t - 1), 1e-12);
+        assert_close(tr_at(&r, i, "pi"), i == 0 ? 42.0 : (t - 1) * (t - 1), 1e-12);
+        assert_close(tr_at(&r, i, "pt"), i == 0 ? 1.0 : t - 1, 1e-12);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* A loop through PREVIOUS is not circular: x = PREVIOUS(x, init) + 1 counts up from init + 1. */
@@ -189,14 +148,14 @@ static void test_previous_breaks_loop(void **state)
     assert_int_equal(r.nrows, 6);
     double a = 0, b = 0;
     for (int i = 0; i < r.nrows; i++) {
-        assert_close(at(&r, i, "x"), i + 1, 0);  /* 1, 2, 3, ... */
-        assert_close(at(&r, i, "y"), i + 2, 0);  /* 2, 3, 4, ...: PREVIOUS(y, 1) is 1 at 0 */
+        assert_close(tr_at(&r, i, "x"), i + 1, 0);  /* 1, 2, 3, ... */
+        assert_close(tr_at(&r, i, "y"), i + 2, 0);  /* 2, 3, 4, ...: PREVIOUS(y, 1) is 1 at 0 */
         a = b + 1;                               /* b one step earlier, 0 at the start */
         b = 2 * a;
-        assert_close(at(&r, i, "a"), a, 0);      /* 1, 3, 7, 15, ... */
-        assert_close(at(&r, i, "b"), b, 0);
+        assert_close(tr_at(&r, i, "a"), a, 0);      /* 1, 3, 7, 15, ... */
+        assert_close(tr_at(&r, i, "b"), b, 0);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* PREVIOUS is one DT earlier, not one save interval earlier. */
@@ -209,10 +168,10 @@ static void test_previous_with_saveper(void **state)
     run_t r;
     run_text(text, &r);
     assert_int_equal(r.nrows, 4);
-    assert_close(at(&r, 0, "pt"), 0, 0);
+    assert_close(tr_at(&r, 0, "pt"), 0, 0);
     for (int i = 1; i < r.nrows; i++)
-        assert_close(at(&r, i, "pt"), i - 0.25, 1e-12);
-    run_free(&r);
+        assert_close(tr_at(&r, i, "pt"), i - 0.25, 1e-12);
+    tr_free(&r);
 }
 
 /* Under RK4 PREVIOUS still holds the value at the previous saved step's start, through all
@@ -233,14 +192,14 @@ static void test_previous_rk4(void **state)
     double q = 0;
     for (int i = 0; i < r.nrows; i++) {
         double t = dt * i, tp = i == 0 ? 0 : t - dt;
-        assert_close(at(&r, i, "s"), t * t / 2, 1e-12);
-        assert_close(at(&r, i, "px"), tp * tp, 1e-12);
-        assert_close(at(&r, i, "ps"), tp * tp / 2, 1e-12);
-        assert_close(at(&r, i, "g"), tp, 1e-12);
-        assert_close(at(&r, i, "q"), q, 1e-12);
+        assert_close(tr_at(&r, i, "s"), t * t / 2, 1e-12);
+        assert_close(tr_at(&r, i, "px"), tp * tp, 1e-12);
+        assert_close(tr_at(&r, i, "ps"), tp * tp / 2, 1e-12);
+        assert_close(tr_at(&r, i, "g"), tp, 1e-12);
+        assert_close(tr_at(&r, i, "q"), q, 1e-12);
         q += dt * tp; /* the flow is constant through the step's stages */
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- IF THEN ELSE ---- */
@@ -260,13 +219,13 @@ static void test_if_untaken_branch(void **state)
     assert_int_equal(r.nrows, 5);
     for (int i = 0; i < r.nrows; i++) {
         double t = i;
-        assert_close(at(&r, i, "a"), 0, 0);
-        assert_close(at(&r, i, "b"), 0, 0);
-        assert_close(at(&r, i, "c"), -1, 0);
-        assert_close(at(&r, i, "d"), t > 2 ? sqrt(t - 2) : -5, 1e-12);
-        assert_close(at(&r, i, "e"), t < 2 ? 7 : sqrt(t - 2), 1e-12);
+        assert_close(tr_at(&r, i, "a"), 0, 0);
+        assert_close(tr_at(&r, i, "b"), 0, 0);
+        assert_close(tr_at(&r, i, "c"), -1, 0);
+        assert_close(tr_at(&r, i, "d"), t > 2 ? sqrt(t - 2) : -5, 1e-12);
+        assert_close(tr_at(&r, i, "e"), t < 2 ? 7 : sqrt(t - 2), 1e-12);
     }
-    run_free(&r);
+    tr_free(&r);
 
     /* the same division outside an IF does stop the run, so the above is not vacuous */
     static const char bad[] = HEAD SPECS(0, 4, 1) VARS(AUX("x", "0") AUX("a", "1 / x"));
@@ -279,7 +238,7 @@ static void test_if_untaken_branch(void **state)
     assert_true(diags_have(d, "infinity"));
     sd_sim_free(s);
     sd_diags_free(d);
-    run_free(&r2);
+    tr_free(&r2);
 }
 
 /* INIT and PREVIOUS in the branch not taken must not stop the run either.
@@ -303,12 +262,12 @@ static void test_if_untaken_init_previous(void **state)
     assert_int_equal(rc, SD_OK);
     assert_int_equal(r.nrows, 4);
     for (int i = 0; i < r.nrows; i++) {
-        assert_close(at(&r, i, "a"), 1, 0);
-        assert_close(at(&r, i, "b"), 2, 0);
+        assert_close(tr_at(&r, i, "a"), 1, 0);
+        assert_close(tr_at(&r, i, "b"), 2, 0);
     }
     sd_sim_free(s);
     sd_diags_free(d);
-    run_free(&r);
+    tr_free(&r);
 }
 
 static void test_if_nested(void **state)
@@ -325,12 +284,12 @@ static void test_if_nested(void **state)
     for (int i = 0; i < r.nrows; i++) {
         double t = 0.5 * i;
         double want = t < 2 ? 10 : t < 4 ? 20 : 30;
-        assert_close(at(&r, i, "a"), want, 0);
-        assert_close(at(&r, i, "b"), want, 0);
-        assert_close(at(&r, i, "c"), t >= 1 ? (t >= 3 ? 100 * t : 10 * t) : -t, 1e-12);
-        assert_close(at(&r, i, "d"), (t > 5 && t < 6) ? 3 : 1, 0);
+        assert_close(tr_at(&r, i, "a"), want, 0);
+        assert_close(tr_at(&r, i, "b"), want, 0);
+        assert_close(tr_at(&r, i, "c"), t >= 1 ? (t >= 3 ? 100 * t : 10 * t) : -t, 1e-12);
+        assert_close(tr_at(&r, i, "d"), (t > 5 && t < 6) ? 3 : 1, 0);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- LOOKUP and graphical functions ---- */
@@ -374,20 +333,20 @@ static void test_lookup_forms(void **state)
     for (int i = 0; i < r.nrows; i++) {
         double t = -1.5 + 0.25 * i;
         assert_close(r.time[i], t, 1e-12);
-        assert_close(at(&r, i, "l1"), table_ref(t, "continuous"), 1e-12);
-        assert_close(at(&r, i, "l2"), table_ref(t, "continuous"), 1e-12);
-        assert_close(at(&r, i, "l3"), table_ref(t, "continuous"), 1e-12);
-        assert_close(at(&r, i, "l4"), table_ref(t, "extrapolate"), 1e-12);
-        assert_close(at(&r, i, "l5"), table_ref(t, "discrete"), 1e-12);
-        assert_close(at(&r, i, "emb"), table_ref(t / 2 + 1, "continuous"), 1e-12);
-        assert_close(at(&r, i, "embx"), table_ref(t, "extrapolate"), 1e-12);
+        assert_close(tr_at(&r, i, "l1"), table_ref(t, "continuous"), 1e-12);
+        assert_close(tr_at(&r, i, "l2"), table_ref(t, "continuous"), 1e-12);
+        assert_close(tr_at(&r, i, "l3"), table_ref(t, "continuous"), 1e-12);
+        assert_close(tr_at(&r, i, "l4"), table_ref(t, "extrapolate"), 1e-12);
+        assert_close(tr_at(&r, i, "l5"), table_ref(t, "discrete"), 1e-12);
+        assert_close(tr_at(&r, i, "emb"), table_ref(t / 2 + 1, "continuous"), 1e-12);
+        assert_close(tr_at(&r, i, "embx"), table_ref(t, "extrapolate"), 1e-12);
         /* an aux with an equation and a table is also callable with its own argument */
-        assert_close(at(&r, i, "callemb"), table_ref(t, "continuous"), 1e-12);
-        assert_close(at(&r, i, "l6"), 17.5 + 0, 1e-12);
+        assert_close(tr_at(&r, i, "callemb"), table_ref(t, "continuous"), 1e-12);
+        assert_close(tr_at(&r, i, "l6"), 17.5 + 0, 1e-12);
     }
     /* standalone tables are not output columns */
     assert_int_equal(sd_model_find_var(r.m, "tbl"), -1);
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* Unevenly spaced <xpts>, which an <xscale> cannot express. */
@@ -400,13 +359,13 @@ static void test_lookup_xpts_uneven(void **state)
              AUX("e", "u(11)") AUX("f", "u(-1)"));
     run_t r;
     run_text(text, &r);
-    assert_close(at(&r, 0, "a"), 1.5, 1e-12);
-    assert_close(at(&r, 0, "b"), 2 + 3 * (0.5 / 1.5), 1e-12);
-    assert_close(at(&r, 0, "c"), 5 - 8 * (4.0 / 8.0), 1e-12);
-    assert_close(at(&r, 0, "d"), -3, 0);
-    assert_close(at(&r, 0, "e"), -3, 0);
-    assert_close(at(&r, 0, "f"), 1, 0);
-    run_free(&r);
+    assert_close(tr_at(&r, 0, "a"), 1.5, 1e-12);
+    assert_close(tr_at(&r, 0, "b"), 2 + 3 * (0.5 / 1.5), 1e-12);
+    assert_close(tr_at(&r, 0, "c"), 5 - 8 * (4.0 / 8.0), 1e-12);
+    assert_close(tr_at(&r, 0, "d"), -3, 0);
+    assert_close(tr_at(&r, 0, "e"), -3, 0);
+    assert_close(tr_at(&r, 0, "f"), 1, 0);
+    tr_free(&r);
 }
 
 /* ---- evaluation order ---- */
@@ -421,10 +380,10 @@ static void test_order_reverse_auxes(void **state)
     run_text(text, &r);
     for (int i = 0; i < r.nrows; i++) {
         double t = i;
-        assert_close(at(&r, i, "d"), (t + 3) * 2 + 1, 1e-12);
-        assert_close(at(&r, i, "k2"), 50, 0);
+        assert_close(tr_at(&r, i, "d"), (t + 3) * 2 + 1, 1e-12);
+        assert_close(tr_at(&r, i, "k2"), 50, 0);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* Initial values that depend on other stocks, on auxiliaries listed later, and on a flow
@@ -442,19 +401,19 @@ static void test_order_initial_values(void **state)
     run_text(text, &r);
     assert_int_equal(r.nrows, 4);
     /* s1(0) = 4, s2 = 11, f(0) = 2, s3 = 20, a1(0) = 7, s4 = 7; s1 grows by half a step */
-    assert_close(at(&r, 0, "s1"), 4, 0);
-    assert_close(at(&r, 0, "s2"), 11, 0);
-    assert_close(at(&r, 0, "s3"), 20, 0);
-    assert_close(at(&r, 0, "s4"), 7, 0);
-    assert_close(at(&r, 0, "a1"), 7, 0);
+    assert_close(tr_at(&r, 0, "s1"), 4, 0);
+    assert_close(tr_at(&r, 0, "s2"), 11, 0);
+    assert_close(tr_at(&r, 0, "s3"), 20, 0);
+    assert_close(tr_at(&r, 0, "s4"), 7, 0);
+    assert_close(tr_at(&r, 0, "a1"), 7, 0);
     for (int i = 0; i < r.nrows; i++) {
         double s1 = 4 * pow(1.5, i);
-        assert_close(at(&r, i, "s1"), s1, 1e-12);
-        assert_close(at(&r, i, "f"), s1 / 2, 1e-12);
-        assert_close(at(&r, i, "s3"), 20, 0);  /* no flows: stays */
-        assert_close(at(&r, i, "a1"), 11 - s1, 1e-12);
+        assert_close(tr_at(&r, i, "s1"), s1, 1e-12);
+        assert_close(tr_at(&r, i, "f"), s1 / 2, 1e-12);
+        assert_close(tr_at(&r, i, "s3"), 20, 0);  /* no flows: stays */
+        assert_close(tr_at(&r, i, "a1"), 11 - s1, 1e-12);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- constants and sd_sim_set ---- */
@@ -467,10 +426,10 @@ static void check_const_run(const run_t *r, double c)
 {
     assert_int_equal(r->nrows, 5);
     for (int i = 0; i < r->nrows; i++) {
-        assert_close(at(r, i, "c"), c, 0);
-        assert_close(at(r, i, "a2"), 2 * c, 0);
-        assert_close(at(r, i, "ic"), c + 1, 0);
-        assert_close(at(r, i, "s"), c + 2 * c * i, 1e-12);
+        assert_close(tr_at(r, i, "c"), c, 0);
+        assert_close(tr_at(r, i, "a2"), 2 * c, 0);
+        assert_close(tr_at(r, i, "ic"), c + 1, 0);
+        assert_close(tr_at(r, i, "s"), c + 2 * c * i, 1e-12);
     }
 }
 
@@ -486,20 +445,20 @@ static void test_set_constant(void **state)
     assert_non_null(s);
     assert_non_null(s2);
 
-    run_sim(s, &r);
+    tr_run(s, &r);
     check_const_run(&r, 5);
     assert_int_equal(sd_sim_set(s, "C", 7, d), SD_OK); /* any spelling of the name */
     for (int k = 0; k < 3; k++) {                    /* repeated runs agree */
-        run_sim(s, &r);
+        tr_run(s, &r);
         check_const_run(&r, 7);
     }
     /* the second simulation of the same model does not see the first's override */
-    run_sim(s2, &r2);
+    tr_run(s2, &r2);
     check_const_run(&r2, 5);
     assert_int_equal(sd_sim_set(s2, "c", -1.5, d), SD_OK);
-    run_sim(s2, &r2);
+    tr_run(s2, &r2);
     check_const_run(&r2, -1.5);
-    run_sim(s, &r);
+    tr_run(s, &r);
     check_const_run(&r, 7);
     assert_int_equal(sd_diags_errors(d), 0);
 
@@ -513,14 +472,14 @@ static void test_set_constant(void **state)
     assert_true(diags_have(d, "no variable 'nosuch'"));
     assert_int_equal(sd_diags_errors(d), 4);
     /* the failed calls changed nothing */
-    run_sim(s, &r);
+    tr_run(s, &r);
     check_const_run(&r, 7);
 
     sd_sim_free(s);
     sd_sim_free(s2);
     free(r2.time);
     free(r2.vals);
-    run_free(&r);
+    tr_free(&r);
     sd_diags_free(d);
 }
 
@@ -538,21 +497,21 @@ static void test_set_negative_constant(void **state)
     sd_diags *d = sd_diags_new();
     sd_sim *s = sd_sim_new(r.m, NULL, d);
     assert_non_null(s);
-    run_sim(s, &r);
-    assert_close(at(&r, 0, "twice"), -10, 0);
-    assert_close(at(&r, 2, "s"), 6, 0);
+    tr_run(s, &r);
+    assert_close(tr_at(&r, 0, "twice"), -10, 0);
+    assert_close(tr_at(&r, 2, "s"), 6, 0);
     assert_int_equal(sd_sim_set(s, "f", 4, d), SD_OK);
-    run_sim(s, &r);
-    assert_close(at(&r, 2, "s"), 8, 0);
+    tr_run(s, &r);
+    assert_close(tr_at(&r, 2, "s"), 8, 0);
     int rc = sd_sim_set(s, "neg", 2, d);
     if (rc != SD_OK)
         sd_diags_print(d, stderr);
     assert_int_equal(rc, SD_OK);
-    run_sim(s, &r);
-    assert_close(at(&r, 0, "twice"), 4, 0);
+    tr_run(s, &r);
+    assert_close(tr_at(&r, 0, "twice"), 4, 0);
     sd_sim_free(s);
     sd_diags_free(d);
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- non-negative stocks and flows ---- */
@@ -576,14 +535,14 @@ static void test_non_negative_stock(void **state)
     static const double c[] = {1, 0, 0, 0, 0, 0, 0}; /* net -3 limited to -1, then to 0 */
     assert_int_equal(r.nrows, 7);
     for (int i = 0; i < r.nrows; i++) {
-        assert_close(at(&r, i, "a"), a[i], 0);
-        assert_close(at(&r, i, "b"), 10 - 4.0 * i, 0);
-        assert_close(at(&r, i, "c"), c[i], 0);
-        assert_close(at(&r, i, "d"), 10 - 4.0 * i, 0);
-        assert_close(at(&r, i, "out"), 4, 0);
-        assert_close(at(&r, i, "in"), 1, 0);
+        assert_close(tr_at(&r, i, "a"), a[i], 0);
+        assert_close(tr_at(&r, i, "b"), 10 - 4.0 * i, 0);
+        assert_close(tr_at(&r, i, "c"), c[i], 0);
+        assert_close(tr_at(&r, i, "d"), 10 - 4.0 * i, 0);
+        assert_close(tr_at(&r, i, "out"), 4, 0);
+        assert_close(tr_at(&r, i, "in"), 1, 0);
     }
-    run_free(&r);
+    tr_free(&r);
 
     /* dt 0.5: the limit is -stock/DT = -2 * stock */
     static const char half[] = HEAD SPECS(0, 2, 0.5)
@@ -593,8 +552,8 @@ static void test_non_negative_stock(void **state)
     static const double h[] = {3, 1, 0, 0, 0};
     assert_int_equal(r.nrows, 5);
     for (int i = 0; i < r.nrows; i++)
-        assert_close(at(&r, i, "a"), h[i], 0);
-    run_free(&r);
+        assert_close(tr_at(&r, i, "a"), h[i], 0);
+    tr_free(&r);
 }
 
 /* A non-negative flow is clamped at 0 (and shows 0); without the flag it goes negative. */
@@ -610,12 +569,12 @@ static void test_non_negative_flow(void **state)
     double s = 0;
     for (int i = 0; i < r.nrows; i++) {
         double t = i, f = t > 3 ? t - 3 : 0;
-        assert_close(at(&r, i, "f"), f, 0);
-        assert_close(at(&r, i, "g"), t - 3, 0);
-        assert_close(at(&r, i, "s"), s, 1e-12);
+        assert_close(tr_at(&r, i, "f"), f, 0);
+        assert_close(tr_at(&r, i, "g"), t - 3, 0);
+        assert_close(tr_at(&r, i, "s"), s, 1e-12);
         s += f + (t - 3);
     }
-    run_free(&r);
+    tr_free(&r);
 
     /* a non-negative flow written as a negative number (passes today because "-2" is not
      * taken for a constant; it must keep passing once it is: see test_set_negative_constant) */
@@ -624,10 +583,10 @@ static void test_non_negative_flow(void **state)
              "<flow name=\"f\"><eqn>-2</eqn><non_negative/></flow>\n");
     run_text(neg, &r);
     for (int i = 0; i < r.nrows; i++) {
-        assert_close(at(&r, i, "f"), 0, 0);
-        assert_close(at(&r, i, "s"), 5, 0);
+        assert_close(tr_at(&r, i, "f"), 0, 0);
+        assert_close(tr_at(&r, i, "s"), 5, 0);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* A constant non-negative flow set below 0 with sd_sim_set must still be clamped.
@@ -644,11 +603,11 @@ static void test_non_negative_constant_flow_set(void **state)
     sd_sim *s = sd_sim_new(r.m, NULL, NULL);
     assert_non_null(s);
     assert_int_equal(sd_sim_set(s, "f", -2, NULL), SD_OK);
-    run_sim(s, &r);
-    assert_close(at(&r, 0, "f"), 0, 0);
-    assert_close(at(&r, 2, "s"), 5, 0);
+    tr_run(s, &r);
+    assert_close(tr_at(&r, 0, "f"), 0, 0);
+    assert_close(tr_at(&r, 2, "s"), 5, 0);
     sd_sim_free(s);
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* <behavior><non_negative/> makes every stock and flow non-negative unless a variable says
@@ -670,21 +629,21 @@ static void check_nn_all(const run_t *r)
     for (int i = 0; i < r->nrows; i++) {
         double t = i;
         double out = t > 20 ? t - 20 : 0, ie = t > 10 ? t : 0; /* flows clamped at 0 */
-        assert_close(at(r, i, "OutFlow"), out, 0);
-        assert_close(at(r, i, "if_else"), ie, 0);
-        assert_close(at(r, i, "neg"), -1, 0);
-        assert_close(at(r, i, "TestStock0"), s0, 0);
-        assert_close(at(r, i, "TestStock2"), s2, 0);
-        assert_close(at(r, i, "TestStock3"), s3, 0);
+        assert_close(tr_at(r, i, "OutFlow"), out, 0);
+        assert_close(tr_at(r, i, "if_else"), ie, 0);
+        assert_close(tr_at(r, i, "neg"), -1, 0);
+        assert_close(tr_at(r, i, "TestStock0"), s0, 0);
+        assert_close(tr_at(r, i, "TestStock2"), s2, 0);
+        assert_close(tr_at(r, i, "TestStock3"), s3, 0);
         s0 = s0 - out < 0 ? 0 : s0 - out;
         s2 = s2 - ie < 0 ? 0 : s2 - ie;
         s3 -= ie;
     }
     /* spot values of output.tab */
-    assert_close(at(r, 12, "TestStock2"), 0, 0);
-    assert_close(at(r, 12, "TestStock3"), -1, 0);
-    assert_close(at(r, 25, "TestStock0"), 15, 0);
-    assert_close(at(r, 28, "TestStock0"), 0, 0);
+    assert_close(tr_at(r, 12, "TestStock2"), 0, 0);
+    assert_close(tr_at(r, 12, "TestStock3"), -1, 0);
+    assert_close(tr_at(r, 25, "TestStock0"), 15, 0);
+    assert_close(tr_at(r, 28, "TestStock0"), 0, 0);
 }
 
 static void test_non_negative_behavior(void **state)
@@ -698,10 +657,10 @@ static void test_non_negative_behavior(void **state)
     run_t r;
     run_text(all, &r);
     check_nn_all(&r);
-    run_free(&r);
+    tr_free(&r);
     run_text(kinds, &r);
     check_nn_all(&r);
-    run_free(&r);
+    tr_free(&r);
 
     /* no <behavior>: nothing is non-negative */
     static const char none[] = HEAD SPECS(0, 4, 1)
@@ -709,12 +668,12 @@ static void test_non_negative_behavior(void **state)
     run_text(none, &r);
     double s = 1;
     for (int i = 0; i < r.nrows; i++) {
-        assert_close(at(&r, i, "o"), i - 1.0, 0);
-        assert_close(at(&r, i, "s"), s, 0);
+        assert_close(tr_at(&r, i, "o"), i - 1.0, 0);
+        assert_close(tr_at(&r, i, "s"), s, 0);
         s -= i - 1.0;
     }
-    assert_true(at(&r, 4, "s") < 0);
-    run_free(&r);
+    assert_true(tr_at(&r, 4, "s") < 0);
+    tr_free(&r);
 
     /* only stocks: the flow is not clamped */
     static const char stocks[] = HEAD SPECS(0, 4, 1)
@@ -723,10 +682,10 @@ static void test_non_negative_behavior(void **state)
     run_text(stocks, &r);
     static const double sv[] = {1, 2, 2, 1, 0}; /* at t = 3 the outflow 2 is limited to 1 */
     for (int i = 0; i < r.nrows; i++) {
-        assert_close(at(&r, i, "o"), i - 1.0, 0);
-        assert_close(at(&r, i, "s"), sv[i], 0);
+        assert_close(tr_at(&r, i, "o"), i - 1.0, 0);
+        assert_close(tr_at(&r, i, "s"), sv[i], 0);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- STEP, PULSE and RAMP under RK4 ---- */
@@ -747,12 +706,12 @@ static void test_step_held_rk4(void **state)
     assert_int_equal(r.nrows, 6);
     for (int i = 0; i < r.nrows; i++) {
         double t = i;
-        assert_close(at(&r, i, "f"), t >= 1 ? 1 : 0, 0);
-        assert_close(at(&r, i, "s"), t >= 1 ? t - 1 : 0, 1e-12);
-        assert_close(at(&r, i, "f2"), t >= 2 ? 3 : 0, 0);
-        assert_close(at(&r, i, "s2"), t >= 2 ? 3 * (t - 2) : 0, 1e-12);
+        assert_close(tr_at(&r, i, "f"), t >= 1 ? 1 : 0, 0);
+        assert_close(tr_at(&r, i, "s"), t >= 1 ? t - 1 : 0, 1e-12);
+        assert_close(tr_at(&r, i, "f2"), t >= 2 ? 3 : 0, 0);
+        assert_close(tr_at(&r, i, "s2"), t >= 2 ? 3 * (t - 2) : 0, 1e-12);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* PULSE(3, 2) with dt 0.5 is 6 through the whole step from 2 and 0 elsewhere; RAMP(1, 1) is
@@ -771,12 +730,12 @@ static void test_pulse_ramp_held_rk4(void **state)
     const double dt = 0.5;
     for (int i = 0; i < r.nrows; i++) {
         double t = dt * i;
-        assert_close(at(&r, i, "pf"), fabs(t - 2) < 1e-9 ? 6 : 0, 0);
-        assert_close(at(&r, i, "p"), t > 2 + 1e-9 ? 3 : 0, 1e-12);
-        assert_close(at(&r, i, "rf"), t > 1 ? t - 1 : 0, 1e-12);
-        assert_close(at(&r, i, "r"), t >= 1 ? (t - 1) * (t - 1 - dt) / 2 : 0, 1e-12);
+        assert_close(tr_at(&r, i, "pf"), fabs(t - 2) < 1e-9 ? 6 : 0, 0);
+        assert_close(tr_at(&r, i, "p"), t > 2 + 1e-9 ? 3 : 0, 1e-12);
+        assert_close(tr_at(&r, i, "rf"), t > 1 ? t - 1 : 0, 1e-12);
+        assert_close(tr_at(&r, i, "r"), t >= 1 ? (t - 1) * (t - 1 - dt) / 2 : 0, 1e-12);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* TIME itself is not held: RK4 integrates s' = TIME exactly, s = t^2 / 2, and s' = TIME^3
@@ -793,10 +752,10 @@ static void test_time_not_held_rk4(void **state)
     assert_int_equal(r.nrows, 13);
     for (int i = 0; i < r.nrows; i++) {
         double t = 0.25 * i;
-        assert_close(at(&r, i, "s"), t * t / 2, 1e-12);
-        assert_close(at(&r, i, "c"), t * t * t * t / 4, 1e-12);
+        assert_close(tr_at(&r, i, "s"), t * t / 2, 1e-12);
+        assert_close(tr_at(&r, i, "c"), t * t * t * t / 4, 1e-12);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- the Vensim dialect ---- */
@@ -818,24 +777,24 @@ static void test_dialect(void **state)
         SPECS(0, 1, 1) DIALECT_VARS;
     run_t r;
     run_text(xmile, &r); /* floor and floored remainder */
-    assert_close(at(&r, 0, "i1"), -3, 0);
-    assert_close(at(&r, 0, "i2"), 2, 0);
-    assert_close(at(&r, 0, "r1"), 2, 0);
-    assert_close(at(&r, 0, "r2"), 2, 0); /* unary minus binds tighter: (-7) MOD 3 */
-    assert_close(at(&r, 0, "r3"), 2, 0);
-    assert_close(at(&r, 0, "r4"), -2, 0);
-    assert_close(at(&r, 0, "r5"), 1.5, 0);
-    run_free(&r);
+    assert_close(tr_at(&r, 0, "i1"), -3, 0);
+    assert_close(tr_at(&r, 0, "i2"), 2, 0);
+    assert_close(tr_at(&r, 0, "r1"), 2, 0);
+    assert_close(tr_at(&r, 0, "r2"), 2, 0); /* unary minus binds tighter: (-7) MOD 3 */
+    assert_close(tr_at(&r, 0, "r3"), 2, 0);
+    assert_close(tr_at(&r, 0, "r4"), -2, 0);
+    assert_close(tr_at(&r, 0, "r5"), 1.5, 0);
+    tr_free(&r);
     for (int k = 0; k < 2; k++) { /* truncation and truncated remainder */
         run_text(k == 0 ? ventana : vensim_product, &r);
-        assert_close(at(&r, 0, "i1"), -2, 0);
-        assert_close(at(&r, 0, "i2"), 2, 0);
-        assert_close(at(&r, 0, "r1"), -1, 0);
-        assert_close(at(&r, 0, "r2"), -1, 0);
-        assert_close(at(&r, 0, "r3"), -1, 0);
-        assert_close(at(&r, 0, "r4"), 1, 0);
-        assert_close(at(&r, 0, "r5"), 1.5, 0);
-        run_free(&r);
+        assert_close(tr_at(&r, 0, "i1"), -2, 0);
+        assert_close(tr_at(&r, 0, "i2"), 2, 0);
+        assert_close(tr_at(&r, 0, "r1"), -1, 0);
+        assert_close(tr_at(&r, 0, "r2"), -1, 0);
+        assert_close(tr_at(&r, 0, "r3"), -1, 0);
+        assert_close(tr_at(&r, 0, "r4"), 1, 0);
+        assert_close(tr_at(&r, 0, "r5"), 1.5, 0);
+        tr_free(&r);
     }
 }
 
@@ -870,20 +829,20 @@ static void test_saveper_sources(void **state)
     run_text(aux, &r);
     check_times(&r, every2, 6);
     for (int i = 0; i < r.nrows; i++)
-        assert_close(at(&r, i, "x"), every2[i], 1e-12);
-    run_free(&r);
+        assert_close(tr_at(&r, i, "x"), every2[i], 1e-12);
+    tr_free(&r);
     run_text(auxexpr, &r);
     check_times(&r, every2, 6);
-    run_free(&r);
+    tr_free(&r);
     run_text(isee, &r);
     check_times(&r, every2, 6);
     sd_specs sp;
     sd_model_specs(r.m, &sp);
     assert_close(sp.saveper, 2, 0);
-    run_free(&r);
+    tr_free(&r);
     run_text(both, &r);
     check_times(&r, every1, 11);
-    run_free(&r);
+    tr_free(&r);
 
     /* a SAVEPER that is a constant can be set like any other */
     memset(&r, 0, sizeof r);
@@ -891,11 +850,11 @@ static void test_saveper_sources(void **state)
     sd_sim *s = sd_sim_new(r.m, NULL, NULL);
     assert_non_null(s);
     assert_int_equal(sd_sim_set(s, "saveper", 5, NULL), SD_OK);
-    run_sim(s, &r);
+    tr_run(s, &r);
     static const double every5[] = {0, 5, 10};
     check_times(&r, every5, 3);
     sd_sim_free(s);
-    run_free(&r);
+    tr_free(&r);
 }
 
 static void test_reciprocal_dt(void **state)
@@ -912,10 +871,10 @@ static void test_reciprocal_dt(void **state)
     static const double want[] = {0, 0.25, 0.5, 0.75, 1};
     check_times(&r, want, 5);
     for (int i = 0; i < r.nrows; i++) {
-        assert_close(at(&r, i, "f"), 0.25, 0);
-        assert_close(at(&r, i, "s"), 0.0625 * i, 1e-15);
+        assert_close(tr_at(&r, i, "f"), 0.25, 0);
+        assert_close(tr_at(&r, i, "s"), 0.0625 * i, 1e-15);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 static void test_row_count(void **state)
@@ -927,7 +886,7 @@ static void test_row_count(void **state)
     assert_int_equal(r.nrows, 41);
     for (int i = 0; i < r.nrows; i++)
         assert_close(r.time[i], 0.25 * i, 1e-12);
-    run_free(&r);
+    tr_free(&r);
 
     static const char s1[] = HEAD
         "<sim_specs isee:save_interval=\"1\"><start>0</start><stop>10</stop><dt>0.25</dt>"
@@ -935,8 +894,8 @@ static void test_row_count(void **state)
     run_text(s1, &r);
     assert_int_equal(r.nrows, 11);
     for (int i = 0; i < r.nrows; i++)
-        assert_close(at(&r, i, "x"), i, 1e-12);
-    run_free(&r);
+        assert_close(tr_at(&r, i, "x"), i, 1e-12);
+    tr_free(&r);
 
     /* 3 does not divide 10: the final time is still a row */
     static const char s3[] = HEAD
@@ -945,15 +904,15 @@ static void test_row_count(void **state)
     static const double t3[] = {0, 3, 6, 9, 10};
     run_text(s3, &r);
     check_times(&r, t3, 5);
-    assert_close(at(&r, 4, "x"), 10, 0);
-    run_free(&r);
+    assert_close(tr_at(&r, 4, "x"), 10, 0);
+    tr_free(&r);
 
     /* dt 0.1 accumulates rounding, and still makes 11 rows ending at 1 */
     static const char tenth[] = HEAD SPECS(0, 1, 0.1) VARS(AUX("x", "TIME"));
     run_text(tenth, &r);
     assert_int_equal(r.nrows, 11);
     assert_close(r.time[10], 1, 1e-12);
-    run_free(&r);
+    tr_free(&r);
 
     /* options override the model; RK4 saves the same rows */
     memset(&r, 0, sizeof r);
@@ -964,11 +923,11 @@ static void test_row_count(void **state)
     o.method = SD_RK4;
     sd_sim *s = sd_sim_new(r.m, &o, NULL);
     assert_non_null(s);
-    run_sim(s, &r);
+    tr_run(s, &r);
     static const double t25[] = {0, 2.5, 5, 7.5, 10};
     check_times(&r, t25, 5);
     sd_sim_free(s);
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* Runge-Kutta stages see the unlimited flows; the stock is clamped once the step is taken,
@@ -984,8 +943,8 @@ static void test_non_negative_stock_rk4(void **state)
     static const double a[] = {1, 0, 0, 0};
     assert_int_equal(r.nrows, 4);
     for (int i = 0; i < r.nrows; i++)
-        assert_close(at(&r, i, "a"), a[i], 0);
-    run_free(&r);
+        assert_close(tr_at(&r, i, "a"), a[i], 0);
+    tr_free(&r);
 }
 
 /* An adaptive run saves every point of the save grid and then the stop time itself, when the
@@ -1000,8 +959,8 @@ static void test_adaptive_stop_off_grid(void **state)
         run_t r;
         run_method(text, method, &r);
         check_times(&r, t, 6);
-        assert_close(at(&r, 5, "a"), 1.1, 1e-9);
-        run_free(&r);
+        assert_close(tr_at(&r, 5, "a"), 1.1, 1e-9);
+        tr_free(&r);
     }
 }
 

@@ -15,12 +15,10 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "clirun.h"
 #include "csvcompare.h"
 #include "simple.h"
-
-#ifndef SIMPLE_SOURCE_DIR
-#define SIMPLE_SOURCE_DIR "."
-#endif
+#include "testmodel.h"
 
 #define CF_TIMEOUT 20 /* seconds a case may take before it counts as hung */
 #define CF_EXPECTED SIMPLE_SOURCE_DIR "/tests/conformance/expected-pass.txt"
@@ -75,33 +73,6 @@ static int cf_list_has(const cf_list *l, const char *s)
 static int cf_strcmp_p(const void *a, const void *b)
 {
     return strcmp(*(char *const *)a, *(char *const *)b);
-}
-
-/* The whole of a file, NUL-terminated (malloc'd), or NULL with errno set. */
-static char *cf_slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t len = 0, cap = 4096, got;
-    char *buf = malloc(cap);
-    while (buf && (got = fread(buf + len, 1, cap - len - 1, f)) > 0) {
-        len += got;
-        if (len + 1 == cap) {
-            char *nb = realloc(buf, cap * 2);
-            if (!nb) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-    }
-    fclose(f);
-    if (buf)
-        buf[len] = '\0';
-    return buf;
 }
 
 /* Splits text into lines in place (LF, CRLF or CR) and calls fn on each, trimmed. */
@@ -426,18 +397,6 @@ static void cf_run_isolated(const char *dir, const cf_case *c, int timeout, cc_r
 
 /* ---- the test ---- */
 
-static const char *cf_suite_dir(void)
-{
-    const char *dir = getenv("SIMPLE_CONFORMANCE_DIR");
-    if (dir && *dir)
-        return dir;
-#ifdef SIMPLE_CONFORMANCE_DIR
-    return SIMPLE_CONFORMANCE_DIR;
-#else
-    return SIMPLE_SOURCE_DIR "/../shared/conformance";
-#endif
-}
-
 static int cf_index_has(const cf_index *ix, const char *model)
 {
     for (int i = 0; i < ix->n; i++)
@@ -488,10 +447,10 @@ fail:
 static void test_conformance_suite(void **state)
 {
     (void)state;
-    const char *dir = cf_suite_dir();
+    const char *dir = tm_suite_dir();
     char *index_path = cf_join(dir, "XMILE-INDEX.tsv");
     assert_non_null(index_path);
-    char *index_text = cf_slurp(index_path);
+    char *index_text = cr_slurp(index_path);
     free(index_path);
     if (!index_text) {
         printf("conformance suite not found at %s: skipped\n", dir);
@@ -503,7 +462,7 @@ static void test_conformance_suite(void **state)
     assert_int_equal(rc, 0);
 
     cf_list listed = {0};
-    char *expected_text = cf_slurp(CF_EXPECTED);
+    char *expected_text = cr_slurp(CF_EXPECTED);
     if (expected_text) {
         assert_int_equal(cf_each_line(expected_text, cf_expected_line, &listed), 0);
         free(expected_text);

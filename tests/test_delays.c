@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "simple.h"
+#include "testmodel.h"
 
 #define NS "http://docs.oasis-open.org/xmile/ns/XMILE/v1.0"
 #define HEAD                                                                                 \
@@ -34,76 +35,29 @@ typedef tr_rows run_t; /* tests/rows.c keeps the rows */
 /* Loads text and runs it with its own specs, or with step dt when dt > 0. */
 static void run_dt(const char *text, double dt, run_t *r)
 {
-    sd_diags *d = sd_diags_new();
     memset(r, 0, sizeof *r);
-    int rc = sd_model_load_buffer(text, strlen(text), "test.xmile", d, &r->m);
-    if (rc != SD_OK)
-        sd_diags_print(d, stderr);
-    assert_int_equal(rc, SD_OK);
+    r->m = tm_load_buffer(text, strlen(text), "test.xmile");
     sd_sim_options o;
     sd_sim_options_default(&o);
     if (dt > 0)
         o.dt = dt;
-    sd_sim *s = sd_sim_new(r->m, &o, d);
+    sd_sim *s = sd_sim_new(r->m, &o, NULL);
     assert_non_null(s);
-    r->ncols = sd_model_var_count(r->m);
-    rc = sd_sim_run(s, tr_keep_row, r, d);
-    if (rc != SD_OK)
-        sd_diags_print(d, stderr);
-    assert_int_equal(rc, SD_OK);
+    tr_run(s, r);
     sd_sim_free(s);
-    sd_diags_free(d);
 }
 
 static void run_text(const char *text, run_t *r) { run_dt(text, 0, r); }
-
-static void run_free(run_t *r)
-{
-    sd_model_free(r->m);
-    free(r->time);
-    free(r->vals);
-    memset(r, 0, sizeof *r);
-}
-
-/* Value of `name` in row i. */
-static double at(const run_t *r, int i, const char *name)
-{
-    int c = sd_model_find_var(r->m, name);
-    if (c < 0)
-        print_error("no output column '%s'\n", name);
-    assert_true(c >= 0);
-    assert_true(i >= 0 && i < r->nrows);
-    return r->vals[(size_t)i * (size_t)r->ncols + (size_t)c];
-}
 
 /* Asserts that columns a and b hold the identical number in every row. */
 static void assert_same_columns(const run_t *r, const char *a, const char *b)
 {
     for (int i = 0; i < r->nrows; i++)
-        if (at(r, i, a) != at(r, i, b)) {
+        if (tr_at(r, i, a) != tr_at(r, i, b)) {
             print_error("row %d (time %g): %s = %.17g but %s = %.17g\n", i, r->time[i], a,
-                        at(r, i, a), b, at(r, i, b));
+                        tr_at(r, i, a), b, tr_at(r, i, b));
             fail();
         }
-}
-
-/* Loads text, which must fail, and checks that some diagnostic contains message. */
-static void assert_load_error(const char *text, const char *message)
-{
-    sd_diags *d = sd_diags_new();
-    sd_model *m = NULL;
-    int rc = sd_model_load_buffer(text, strlen(text), "test.xmile", d, &m);
-    assert_int_not_equal(rc, SD_OK);
-    int found = 0;
-    for (int i = 0; i < sd_diags_count(d); i++)
-        found |= strstr(sd_diags_message(d, i), message) != NULL;
-    if (!found) {
-        print_error("no diagnostic contains \"%s\"; got:\n", message);
-        sd_diags_print(d, stderr);
-    }
-    assert_true(found);
-    sd_model_free(m);
-    sd_diags_free(d);
 }
 
 /* ---- SMTH1, SMTH3, SMTHN ---- */
@@ -117,12 +71,12 @@ static void test_smth1_euler_recurrence(void **state)
     run_t r;
     run_text(text, &r);
     assert_int_equal(r.nrows, 81);
-    double s = at(&r, 0, "x");
+    double s = tr_at(&r, 0, "x");
     for (int i = 0; i < r.nrows; i++) {
-        assert_close(at(&r, i, "s"), s, 1e-12);
-        s += 0.25 * (at(&r, i, "x") - s) / 3;
+        assert_close(tr_at(&r, i, "s"), s, 1e-12);
+        s += 0.25 * (tr_at(&r, i, "x") - s) / 3;
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* The error of a smoothed step against 1 - exp(-t/T) under RK4 falls as dt^4. */
@@ -136,10 +90,10 @@ static void test_smth1_rk4_closed_form(void **state)
         run_t r;
         run_dt(text, k ? 0.0625 : 0.125, &r);
         for (int i = 0; i < r.nrows; i++) {
-            double e = fabs(at(&r, i, "s") - (1 - exp(-r.time[i] / 2)));
+            double e = fabs(tr_at(&r, i, "s") - (1 - exp(-r.time[i] / 2)));
             worst[k] = e > worst[k] ? e : worst[k];
         }
-        run_free(&r);
+        tr_free(&r);
     }
     assert_true(worst[0] < 1e-6);
     assert_in_range((long)(worst[0] / worst[1] + 0.5), 12, 20); /* 2^4 = 16 */
@@ -155,9 +109,9 @@ static void test_smth3_closed_form(void **state)
     run_text(text, &r);
     for (int i = 0; i < r.nrows; i++) {
         double u = r.time[i] / 2;
-        assert_close(at(&r, i, "s"), 1 - exp(-u) * (1 + u + u * u / 2), 1e-9);
+        assert_close(tr_at(&r, i, "s"), 1 - exp(-u) * (1 + u + u * u / 2), 1e-9);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 static void test_smthn_equals_smth1_smth3(void **state)
@@ -176,9 +130,9 @@ static void test_smthn_equals_smth1_smth3(void **state)
     assert_same_columns(&r, "a1", "b1");
     assert_same_columns(&r, "a3", "e3"); /* the order is rounded */
     assert_same_columns(&r, "a3", "f3"); /* and may be an expression of numbers */
-    assert_close(at(&r, 0, "c3"), 2, 0);
-    assert_true(at(&r, 60, "a3") != at(&r, 60, "a1"));
-    run_free(&r);
+    assert_close(tr_at(&r, 0, "c3"), 2, 0);
+    assert_true(tr_at(&r, 60, "a3") != tr_at(&r, 60, "a1"));
+    tr_free(&r);
 }
 
 /* SMTHN is n stages of T/n with the given initial value: the Euler recurrence of each. */
@@ -191,13 +145,13 @@ static void test_smthn_recurrence(void **state)
     run_text(text, &r);
     double st[4] = {5, 5, 5, 5};
     for (int i = 0; i < r.nrows; i++) {
-        assert_close(at(&r, i, "s"), st[3], 1e-12);
-        double in = at(&r, i, "x"), next[4];
+        assert_close(tr_at(&r, i, "s"), st[3], 1e-12);
+        double in = tr_at(&r, i, "x"), next[4];
         for (int k = 0; k < 4; k++)
             next[k] = st[k] + 0.25 * ((k ? st[k - 1] : in) - st[k]) / 0.5;
         memcpy(st, next, sizeof st);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* A smooth is a stock, so it breaks a feedback loop: a = 10 - S, S' = (a - S) / 2. */
@@ -209,10 +163,10 @@ static void test_smooth_in_loop(void **state)
     run_text(text, &r);
     double s = 0;
     for (int i = 0; i < r.nrows; i++) {
-        assert_close(at(&r, i, "a"), 10 - s, 1e-12);
+        assert_close(tr_at(&r, i, "a"), 10 - s, 1e-12);
         s += 0.5 * ((10 - s) - s) / 2;
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* ---- DELAY1, DELAY3, DELAYN ---- */
@@ -228,16 +182,16 @@ static void test_delay1_pulse(void **state)
     run_text(text, &r);
     double s = 0, in = 0, out = 0;
     for (int i = 0; i < r.nrows; i++) {
-        assert_close(at(&r, i, "y"), s / 4, 1e-12);
-        in += 0.25 * at(&r, i, "x");
-        out += 0.25 * at(&r, i, "y");
-        s += 0.25 * (at(&r, i, "x") - s / 4);
+        assert_close(tr_at(&r, i, "y"), s / 4, 1e-12);
+        in += 0.25 * tr_at(&r, i, "x");
+        out += 0.25 * tr_at(&r, i, "y");
+        s += 0.25 * (tr_at(&r, i, "x") - s / 4);
     }
     assert_close(in, 10, 1e-12);
     assert_close(out, 10, 1e-9);
-    assert_close(at(&r, 8, "y"), 0, 0); /* nothing before the pulse */
-    assert_true(at(&r, 9, "y") > 0);
-    run_free(&r);
+    assert_close(tr_at(&r, 8, "y"), 0, 0); /* nothing before the pulse */
+    assert_true(tr_at(&r, 9, "y") > 0);
+    tr_free(&r);
 }
 
 /* DELAY3 of a unit pulse at t0 is the Erlang-3 density with mean T: h(u) = u^2 e^(-u/tau) /
@@ -255,17 +209,17 @@ static void test_delay3_erlang_rk4(void **state)
     for (int i = 0; i < r.nrows; i++) {
         double u = r.time[i] - 1 - dt / 2;
         if (r.time[i] <= 1) {
-            assert_close(at(&r, i, "y"), 0, 0);
+            assert_close(tr_at(&r, i, "y"), 0, 0);
             continue;
         }
         if (u < 0.5)
             continue; /* within a step or two of the pulse the shape is still the pulse's */
         double h = u * u * exp(-u / tau) / (2 * tau * tau * tau);
-        assert_close(at(&r, i, "y"), h, 2e-6);
+        assert_close(tr_at(&r, i, "y"), h, 2e-6);
         peak = h > peak ? h : peak;
     }
     assert_close(peak, exp(-2), 1e-5); /* h(2 tau) */
-    run_free(&r);
+    tr_free(&r);
 }
 
 static void test_delayn_equals_delay1_delay3(void **state)
@@ -283,8 +237,8 @@ static void test_delayn_equals_delay1_delay3(void **state)
     assert_same_columns(&r, "c1", "d1");
     assert_same_columns(&r, "a3", "b3");
     assert_same_columns(&r, "c3", "d3");
-    assert_true(at(&r, 40, "a1") != at(&r, 40, "a3"));
-    run_free(&r);
+    assert_true(tr_at(&r, 40, "a1") != tr_at(&r, 40, "a3"));
+    tr_free(&r);
 }
 
 /* DELAYN as the Euler recurrence of its n stocks, each draining at S_k / (T/n), starting at
@@ -299,13 +253,13 @@ static void test_delayn_recurrence(void **state)
     const double dl = 6.0 / 4;
     double st[4] = {1.5 * dl, 1.5 * dl, 1.5 * dl, 1.5 * dl};
     for (int i = 0; i < r.nrows; i++) {
-        assert_close(at(&r, i, "y"), st[3] / dl, 1e-12);
+        assert_close(tr_at(&r, i, "y"), st[3] / dl, 1e-12);
         double next[4];
         for (int k = 0; k < 4; k++)
-            next[k] = st[k] + 0.5 * ((k ? st[k - 1] / dl : at(&r, i, "x")) - st[k] / dl);
+            next[k] = st[k] + 0.5 * ((k ? st[k - 1] / dl : tr_at(&r, i, "x")) - st[k] / dl);
         memcpy(st, next, sizeof st);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* The initial-value arguments, and the defaults (input's initial value). With dt = T/3 under
@@ -321,21 +275,21 @@ static void test_initial_values(void **state)
              AUX("d1r", "DELAY1(r, 2)") AUX("d3r", "DELAY3(r, 3)") AUX("k3", "DELAY3(3, 2)"));
     run_t r;
     run_text(text, &r);
-    assert_close(at(&r, 0, "s1"), 5, 0);
-    assert_close(at(&r, 0, "s3"), 5, 0);
-    assert_close(at(&r, 0, "sn"), 5, 0);
-    assert_close(at(&r, 0, "d1"), 7, 0);
-    assert_close(at(&r, 0, "dn"), 7, 0);
+    assert_close(tr_at(&r, 0, "s1"), 5, 0);
+    assert_close(tr_at(&r, 0, "s3"), 5, 0);
+    assert_close(tr_at(&r, 0, "sn"), 5, 0);
+    assert_close(tr_at(&r, 0, "d1"), 7, 0);
+    assert_close(tr_at(&r, 0, "dn"), 7, 0);
     static const double d3[] = {7, 7, 7, 1, 1, 1};
     for (int i = 0; i < 6; i++)
-        assert_close(at(&r, i, "d3"), d3[i], 1e-12);
-    assert_close(at(&r, 1, "d1"), 7 + (1 - 7) / 2.0, 1e-12); /* S = 14 + (1 - 7) */
-    assert_close(at(&r, 0, "s1r"), 3, 0);
-    assert_close(at(&r, 0, "d1r"), 3, 0);
-    assert_close(at(&r, 0, "d3r"), 3, 0);
+        assert_close(tr_at(&r, i, "d3"), d3[i], 1e-12);
+    assert_close(tr_at(&r, 1, "d1"), 7 + (1 - 7) / 2.0, 1e-12); /* S = 14 + (1 - 7) */
+    assert_close(tr_at(&r, 0, "s1r"), 3, 0);
+    assert_close(tr_at(&r, 0, "d1r"), 3, 0);
+    assert_close(tr_at(&r, 0, "d3r"), 3, 0);
     for (int i = 0; i < r.nrows; i++)
-        assert_close(at(&r, i, "k3"), 3, 1e-12); /* a constant input is in equilibrium */
-    run_free(&r);
+        assert_close(tr_at(&r, i, "k3"), 3, 1e-12); /* a constant input is in equilibrium */
+    tr_free(&r);
 }
 
 /* An argument that is itself a delay is evaluated once, like a variable holding it. */
@@ -350,21 +304,21 @@ static void test_nested(void **state)
     run_text(text, &r);
     assert_same_columns(&r, "a", "b");
     assert_same_columns(&r, "c", "e");
-    run_free(&r);
+    tr_free(&r);
 }
 
 static void test_order_errors(void **state)
 {
     (void)state;
-    assert_load_error(HEAD SPECS(0, 5, 1)
-                      VARS(AUX("k", "3") AUX("x", "1") AUX("s", "SMTHN(x, 2, k)")),
-                      "SMTHN's order must be a constant number");
-    assert_load_error(HEAD SPECS(0, 5, 1) VARS(AUX("x", "1") AUX("s", "DELAYN(x, 2, 0)")),
-                      "DELAYN's order must be from 1 to 1000, not 0");
-    assert_load_error(HEAD SPECS(0, 5, 1) VARS(AUX("x", "1") AUX("s", "DELAYN(x, 2, TIME)")),
-                      "DELAYN's order must be a constant number");
-    assert_load_error(HEAD SPECS(0, 5, 1) VARS(AUX("x", "1") AUX("s", "SMTH1(x)")),
-                      "SMTH1 takes 2 to 3 arguments, not 1");
+    tm_load_fails(HEAD SPECS(0, 5, 1)
+                  VARS(AUX("k", "3") AUX("x", "1") AUX("s", "SMTHN(x, 2, k)")),
+                  "SMTHN's order must be a constant number");
+    tm_load_fails(HEAD SPECS(0, 5, 1) VARS(AUX("x", "1") AUX("s", "DELAYN(x, 2, 0)")),
+                  "DELAYN's order must be from 1 to 1000, not 0");
+    tm_load_fails(HEAD SPECS(0, 5, 1) VARS(AUX("x", "1") AUX("s", "DELAYN(x, 2, TIME)")),
+                  "DELAYN's order must be a constant number");
+    tm_load_fails(HEAD SPECS(0, 5, 1) VARS(AUX("x", "1") AUX("s", "SMTH1(x)")),
+                  "SMTH1 takes 2 to 3 arguments, not 1");
 }
 
 /* ---- TREND, FORCST ---- */
@@ -377,13 +331,13 @@ static void test_trend_ramp(void **state)
         VARS(AUX("x", "10 + 2 * TIME") AUX("tr", "TREND(x, 3)"));
     run_t r;
     run_text(text, &r);
-    assert_close(at(&r, 0, "tr"), 0, 0); /* the smooth starts at x */
+    assert_close(tr_at(&r, 0, "tr"), 0, 0); /* the smooth starts at x */
     int last = r.nrows - 1;
     assert_close(r.time[last], 60, 0);
-    assert_close_rel(at(&r, last, "tr"), 2 / (10 + 2 * 60.0 - 6), 1e-7);
+    assert_close_rel(tr_at(&r, last, "tr"), 2 / (10 + 2 * 60.0 - 6), 1e-7);
     /* and it is already close ten averaging times in */
-    assert_close_rel(at(&r, 60, "tr"), 2 / (10 + 2 * 30.0 - 6), 1e-3);
-    run_free(&r);
+    assert_close_rel(tr_at(&r, 60, "tr"), 2 / (10 + 2 * 30.0 - 6), 1e-3);
+    tr_free(&r);
 }
 
 /* The initial trend g sets the smooth's start to x / (1 + g T): with g = b / (x0 - b T) it
@@ -399,14 +353,14 @@ static void test_trend_initial_and_forcst(void **state)
     run_text(text, &r);
     for (int i = 0; i < r.nrows; i++) {
         double x = 10 + 2 * r.time[i], g = 2 / (x - 6);
-        assert_close(at(&r, i, "x"), x, 1e-12);
-        assert_close(at(&r, i, "tr"), g, 1e-12);
-        assert_close(at(&r, i, "f"), x * (1 + 5 * g), 1e-10);
+        assert_close(tr_at(&r, i, "x"), x, 1e-12);
+        assert_close(tr_at(&r, i, "tr"), g, 1e-12);
+        assert_close(tr_at(&r, i, "f"), x * (1 + 5 * g), 1e-10);
     }
-    assert_close(at(&r, 0, "tr"), 0.5, 1e-15);
-    assert_close(at(&r, 0, "f0"), 10, 0); /* no trend yet */
-    assert_close(at(&r, 1, "f0"), 11 * (1 + 5 * (11 - 10.0) / (10.0 * 3)), 1e-12);
-    run_free(&r);
+    assert_close(tr_at(&r, 0, "tr"), 0.5, 1e-15);
+    assert_close(tr_at(&r, 0, "f0"), 10, 0); /* no trend yet */
+    assert_close(tr_at(&r, 1, "f0"), 11 * (1 + 5 * (11 - 10.0) / (10.0 * 3)), 1e-12);
+    tr_free(&r);
 }
 
 /* ---- DELAY ---- */
@@ -425,13 +379,13 @@ static void test_delay_ramp(void **state)
     assert_int_equal(r.nrows, 25);
     for (int i = 0; i < r.nrows; i++) {
         double t = r.time[i];
-        assert_close(at(&r, i, "y"), t >= 3 ? 1 + 2 * (t - 3) : 1, 1e-12);
-        assert_close(at(&r, i, "z"), t >= 3 ? 1 + 2 * (t - 3) : -5, 1e-12);
-        assert_close(at(&r, i, "w"), t >= 2.25 ? 1 + 2 * (t - 2.25) : 1, 1e-12);
+        assert_close(tr_at(&r, i, "y"), t >= 3 ? 1 + 2 * (t - 3) : 1, 1e-12);
+        assert_close(tr_at(&r, i, "z"), t >= 3 ? 1 + 2 * (t - 3) : -5, 1e-12);
+        assert_close(tr_at(&r, i, "w"), t >= 2.25 ? 1 + 2 * (t - 2.25) : 1, 1e-12);
         double dl = t >= 8 ? 4 : 3; /* the delay time may vary */
-        assert_close(at(&r, i, "v"), t >= dl ? 1 + 2 * (t - dl) : 1, 1e-12);
+        assert_close(tr_at(&r, i, "v"), t >= dl ? 1 + 2 * (t - dl) : 1, 1e-12);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* Under RK4 the stages between samples read the interpolated history: a stock integrating
@@ -446,10 +400,10 @@ static void test_delay_rk4(void **state)
     run_text(text, &r);
     for (int i = 0; i < r.nrows; i++) {
         double t = r.time[i];
-        assert_close(at(&r, i, "s"), t > 1 ? (t - 1) * (t - 1) / 2 : 0, 1e-12);
-        assert_close(at(&r, i, "f"), t > 1 ? t - 1 : 0, 1e-12);
+        assert_close(tr_at(&r, i, "s"), t > 1 ? (t - 1) * (t - 1) / 2 : 0, 1e-12);
+        assert_close(tr_at(&r, i, "f"), t > 1 ? t - 1 : 0, 1e-12);
     }
-    run_free(&r);
+    tr_free(&r);
 }
 
 /* Each run starts afresh: a second run of the same simulation repeats the first. */
@@ -461,7 +415,7 @@ static void test_delay_rerun(void **state)
     sd_diags *d = sd_diags_new();
     run_t r;
     memset(&r, 0, sizeof r);
-    assert_int_equal(sd_model_load_buffer(text, strlen(text), "test.xmile", d, &r.m), SD_OK);
+    r.m = tm_load_buffer(text, strlen(text), "test.xmile");
     r.ncols = sd_model_var_count(r.m);
     sd_sim *s = sd_sim_new(r.m, NULL, d);
     assert_non_null(s);
@@ -470,11 +424,11 @@ static void test_delay_rerun(void **state)
         assert_int_equal(sd_sim_run(s, tr_keep_row, &r, d), SD_OK);
         assert_int_equal(r.nrows, 11);
         for (int i = 0; i < r.nrows; i++)
-            assert_close(at(&r, i, "y"), i >= 2 ? (i - 2.0) * (i - 2.0) : 7, 0);
+            assert_close(tr_at(&r, i, "y"), i >= 2 ? (i - 2.0) * (i - 2.0) : 7, 0);
     }
     sd_sim_free(s);
     sd_diags_free(d);
-    run_free(&r);
+    tr_free(&r);
 }
 
 int main(void)

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "simple.h"
+#include "testmodel.h"
 
 #define HEAD                                                                                   \
     "<xmile xmlns=\"http://docs.oasis-open.org/xmile/ns/XMILE/v1.0\" "                         \
@@ -64,19 +65,15 @@ static double root(double k, double a, double w)
 
 static void run_spring(const char *model, int method, double *first, double *lo, double *hi)
 {
+    sd_model *m = tm_load_buffer(model, strlen(model), "spring.xmile");
     sd_diags *d = sd_diags_new();
-    sd_model *m = NULL;
-    int rc = sd_model_load_buffer(model, strlen(model), "spring.xmile", d, &m);
-    if (rc != SD_OK)
-        sd_diags_print(d, stderr);
-    assert_int_equal(rc, SD_OK);
     sd_sim_options o;
     sd_sim_options_default(&o);
     o.method = method;
     sd_sim *s = sd_sim_new(m, &o, d);
     assert_non_null(s);
     span sp = {sd_model_find_var(m, "deflection"), 0, 0, 0, 0};
-    rc = sd_sim_run(s, keep_span, &sp, d);
+    int rc = sd_sim_run(s, keep_span, &sp, d);
     if (rc != SD_OK)
         sd_diags_print(d, stderr);
     assert_int_equal(rc, SD_OK);

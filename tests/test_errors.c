@@ -9,26 +9,15 @@
  */
 #include "testutil.h"
 
-#include <dirent.h>
-#include <errno.h>
 #include <fcntl.h>
-#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
+#include "clirun.h"
 #include "simple.h"
-
-#ifndef SIMPLE_SOURCE_DIR
-#define SIMPLE_SOURCE_DIR "."
-#endif
-#ifndef SIMPLE_BINARY
-#define SIMPLE_BINARY "simple"
-#endif
+#include "testmodel.h"
 
 #define BAD_DIR "tests/data/bad/" /* relative to SIMPLE_SOURCE_DIR */
 #define MAX_LINES 8
@@ -146,191 +135,15 @@ static const bad_case cases[] = {
 
 /* ---- helpers ---- */
 
-/* malloc'd contents of a file (NUL-terminated), or NULL. */
-static char *slurp(const char *path, size_t *len)
+/* A scratch folder for `simple` run from the source folder, killed (failing the test) after
+ * 10 s. */
+static cr_run *scratch(void)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    size_t k;
-    while (buf && (k = fread(buf + n, 1, cap - n - 1, f)) > 0) {
-        n += k;
-        if (cap - n < 2) {
-            char *nb = realloc(buf, cap * 2);
-            if (!nb) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-    }
-    fclose(f);
-    if (buf)
-        buf[n] = '\0';
-    if (len)
-        *len = n;
-    return buf;
-}
-
-/* Everything the engine prints on fd 2 while loading goes to a temporary file (libxml2 must
- * print nothing: every message is a diagnostic). */
-typedef struct {
-    FILE *tmp;     /* the captured stream */
-    int saved;     /* the real fd 2 */
-} capture;
-
-static void capture_begin(capture *c)
-{
-    fflush(stderr);
-    c->tmp = tmpfile();
-    assert_non_null(c->tmp);
-    c->saved = dup(2);
-    dup2(fileno(c->tmp), 2);
-}
-
-/* malloc'd text printed during the capture. */
-static char *capture_end(capture *c)
-{
-    fflush(stderr);
-    dup2(c->saved, 2);
-    close(c->saved);
-    long n = ftell(c->tmp);
-    char *s = malloc((size_t)(n > 0 ? n : 0) + 1);
-    rewind(c->tmp);
-    size_t got = s && n > 0 ? fread(s, 1, (size_t)n, c->tmp) : 0;
-    if (s)
-        s[got] = '\0';
-    fclose(c->tmp);
-    return s;
-}
-
-/* A finished `simple` process. */
-typedef struct {
-    int status;  /* exit status, or 128 + signal */
-    char *out;   /* its stdout (malloc'd) */
-    char *err;   /* its stderr (malloc'd) */
-} proc;
-
-static void proc_free(proc *p)
-{
-    free(p->out);
-    free(p->err);
-}
-
-/* Runs SIMPLE_BINARY with args (NULL-terminated) in folder cwd, capturing stdout and stderr in
- * files of scratch (a folder of ours), with at most mem_limit bytes of address space (0: no
- * limit). Killed, and the test failed, after 10 s. */
-static void run_simple_limited(const char *cwd, const char *scratch, const char *const *args,
-                               size_t mem_limit, proc *p)
-{
-    char outp[1024], errp[1024];
-    snprintf(outp, sizeof outp, "%s/.stdout", scratch);
-    snprintf(errp, sizeof errp, "%s/.stderr", scratch);
-    const char *argv[32];
-    int n = 0;
-    argv[n++] = SIMPLE_BINARY;
-    for (; args[n - 1] && n < 31; n++)
-        argv[n] = args[n - 1];
-    argv[n] = NULL;
-    fflush(stdout);
-    fflush(stderr);
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        int fo = open(outp, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        int fe = open(errp, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        if (fo < 0 || fe < 0 || chdir(cwd) != 0)
-            _exit(127);
-        dup2(fo, 1);
-        dup2(fe, 2);
-        if (mem_limit) {
-            struct rlimit rl = {(rlim_t)mem_limit, (rlim_t)mem_limit};
-            setrlimit(RLIMIT_AS, &rl);
-        }
-        execv(SIMPLE_BINARY, (char *const *)argv);
-        _exit(127);
-    }
-    int st = 0;
-    struct timespec tick = {0, 2000000};
-    for (int waited = 0;; waited++) {
-        pid_t r = waitpid(pid, &st, WNOHANG);
-        if (r == pid)
-            break;
-        if (waited > 5000) { /* 10 s */
-            kill(pid, SIGKILL);
-            waitpid(pid, &st, 0);
-            print_error("simple %s did not finish in 10 s\n", args[0] ? args[0] : "");
-            fail();
-        }
-        nanosleep(&tick, NULL);
-    }
-    p->status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    p->out = slurp(outp, NULL);
-    p->err = slurp(errp, NULL);
-    assert_non_null(p->out);
-    assert_non_null(p->err);
-    unlink(outp);
-    unlink(errp);
-}
-
-static void run_simple(const char *cwd, const char *scratch, const char *const *args, proc *p)
-{
-    run_simple_limited(cwd, scratch, args, 0, p);
-}
-
-/* A fresh folder under TMPDIR (or /tmp); removed by rm_scratch. */
-static void make_scratch(char *dir, size_t size)
-{
-    const char *t = getenv("TMPDIR");
-    snprintf(dir, size, "%s/simple-errors-XXXXXX", t && *t ? t : "/tmp");
-    assert_non_null(mkdtemp(dir));
-}
-
-/* Names of the entries of dir (not . and ..), one a line, malloc'd; "" when empty. */
-static char *list_dir(const char *dir)
-{
-    DIR *d = opendir(dir);
-    assert_non_null(d);
-    size_t cap = 256, n = 0;
-    char *s = calloc(1, cap);
-    struct dirent *e;
-    while ((e = readdir(d))) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
-        size_t k = strlen(e->d_name);
-        if (n + k + 2 > cap) {
-            cap = (n + k + 2) * 2;
-            s = realloc(s, cap);
-            assert_non_null(s);
-        }
-        memcpy(s + n, e->d_name, k);
-        n += k;
-        s[n++] = '\n';
-        s[n] = '\0';
-    }
-    closedir(d);
-    return s;
-}
-
-static void rm_scratch(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d)
-        return;
-    struct dirent *e;
-    char p[2048];
-    while ((e = readdir(d))) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
-        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
-        unlink(p);
-    }
-    closedir(d);
-    rmdir(dir);
+    cr_run *r = cr_new("errors");
+    assert_non_null(r);
+    r->cwd = SIMPLE_SOURCE_DIR;
+    r->timeout = 10;
+    return r;
 }
 
 /* The expected text: every line of c prefixed with file, each ending in a newline. */
@@ -386,10 +199,11 @@ static void test_bad_model(void **state)
     /* The library, with the absolute path. */
     sd_diags *d = sd_diags_new();
     sd_model *m = (sd_model *)1;
-    capture cap;
-    capture_begin(&cap);
+    tm_capture cap;
+    tm_capture_begin(&cap);
     int rc = sd_model_load(path, d, &m);
-    char *printed = capture_end(&cap);
+    char *printed;
+    tm_capture_end(&cap, &printed);
     char *want = expected_text(c, path);
     char *got = diags_text(d);
     int ok = rc == c->status && m == NULL && strcmp(want, got) == 0 &&
@@ -412,25 +226,22 @@ static void test_bad_model(void **state)
     sd_diags_free(d);
 
     /* The command line, from the source folder with the relative path: FILE as passed. */
-    char scratch[1024];
-    make_scratch(scratch, sizeof scratch);
-    const char *args[] = {"check", rel, NULL};
-    proc p;
-    run_simple(SIMPLE_SOURCE_DIR, scratch, args, &p);
+    cr_run *p = scratch();
+    const char *args[] = {rel, NULL};
+    cr_do(p, SIMPLE_BINARY, "check", args);
     want = expected_text(c, rel);
-    if (p.status != 2 || strcmp(p.err, want) != 0 || *p.out) {
-        report_mismatch(c, "simple check", want, p.err);
-        print_error("exit status %d (expected 2), stdout '%s'\n", p.status, p.out);
+    if (p->status != 2 || strcmp(p->err, want) != 0 || *p->out) {
+        report_mismatch(c, "simple check", want, p->err);
+        print_error("exit status %d (expected 2), stdout '%s'\n", p->status, p->out);
         ok = 0;
     }
     for (int k = 0; k < 3 && c->secret[k]; k++)
-        if (strstr(p.err, c->secret[k]) || strstr(p.out, c->secret[k])) {
+        if (strstr(p->err, c->secret[k]) || strstr(p->out, c->secret[k])) {
             print_error("%s: simple check shows '%s'\n", c->file, c->secret[k]);
             ok = 0;
         }
     free(want);
-    proc_free(&p);
-    rm_scratch(scratch);
+    cr_free(p);
     if (!ok)
         fail();
 }
@@ -439,7 +250,7 @@ static void test_bad_model(void **state)
 static void test_external_entity_not_read(void **state)
 {
     (void)state;
-    char *host = slurp("/etc/hostname", NULL);
+    char *host = cr_slurp("/etc/hostname");
     if (!host) {
         skip();
         return;
@@ -476,23 +287,20 @@ static void test_endless_file(void **state)
         skip();
         return;
     }
-    char scratch[1024];
-    make_scratch(scratch, sizeof scratch);
-    const char *args[] = {"check", "/dev/zero", NULL};
-    proc p;
-    run_simple_limited(SIMPLE_SOURCE_DIR, scratch, args, (size_t)512 << 20, &p);
-    if (p.status != 2 || strncmp(p.err, "/dev/zero: error: ", 18) != 0) {
+    cr_run *p = scratch();
+    p->mem_limit = (size_t)512 << 20;
+    const char *args[] = {"/dev/zero", NULL};
+    cr_do(p, SIMPLE_BINARY, "check", args);
+    if (p->status != 2 || strncmp(p->err, "/dev/zero: error: ", 18) != 0) {
         print_error("simple check /dev/zero: exit %d, stderr '%s'. FINDING (engine): "
                     "xm_read_file reads without a size limit, doubling its buffer, and when "
                     "realloc fails returns SD_ENOMEM with no diagnostic; it should stop at a "
                     "limit with e.g. '/dev/zero: error: file too large'\n",
-                    p.status, p.err);
-        proc_free(&p);
-        rm_scratch(scratch);
+                    p->status, p->err);
+        cr_free(p);
         fail();
     }
-    proc_free(&p);
-    rm_scratch(scratch);
+    cr_free(p);
 }
 
 /* ---- NaN and infinity at run time ---- */
@@ -545,27 +353,23 @@ static void check_run_failure(const char *file, const char *line)
     sd_model_free(m);
     sd_diags_free(d);
 
-    char scratch[1024], out[1200];
-    make_scratch(scratch, sizeof scratch);
-    snprintf(out, sizeof out, "%s/result.csv", scratch);
-    const char *args[] = {"run", rel, "-o", out, NULL};
-    proc p;
-    run_simple(SIMPLE_SOURCE_DIR, scratch, args, &p);
+    cr_run *p = scratch();
+    const char *args[] = {rel, "-o", cr_path(p, "result.csv", 0), NULL};
+    cr_do(p, SIMPLE_BINARY, "run", args);
     snprintf(want, sizeof want, "%s%s\n", rel, line);
     int ok = 1;
-    if (p.status != 1 || strcmp(p.err, want) != 0) {
+    if (p->status != 1 || strcmp(p->err, want) != 0) {
         print_error("simple run: exit %d (expected 1); expected stderr\n%s---- got\n%s----\n",
-                    p.status, want, p.err);
+                    p->status, want, p->err);
         ok = 0;
     }
-    char *left = list_dir(scratch);
+    char *left = cr_list(p->dir);
     if (*left) {
         print_error("simple run left files behind in the output folder:\n%s", left);
         ok = 0;
     }
     free(left);
-    proc_free(&p);
-    rm_scratch(scratch);
+    cr_free(p);
     if (!ok)
         fail();
 }
@@ -777,7 +581,7 @@ static void test_fuzz_mutations(void **state)
     (void)state;
     char path[2048];
     snprintf(path, sizeof path, "%s/models/examples/teacup.xmile", SIMPLE_SOURCE_DIR);
-    char *src = slurp(path, NULL);
+    char *src = cr_slurp(path);
     assert_non_null(src);
     int how;
     int last = in_child(fuzz_body, src, &how);

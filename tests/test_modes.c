@@ -9,23 +9,15 @@
  */
 #include "testutil.h"
 
-#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gsl/gsl_errno.h>
 
+#include "clirun.h"
 #include "simple.h"
-
-#ifndef SIMPLE_SOURCE_DIR
-#define SIMPLE_SOURCE_DIR "."
-#endif
-#ifndef SIMPLE_BINARY
-#define SIMPLE_BINARY "simple"
-#endif
+#include "testmodel.h"
 
 #define PI 3.14159265358979323846
 #define REL 1e-6
@@ -95,16 +87,12 @@ static char *spring_model(double m, double c, double k)
 /* The modes of an XMILE text (fails the test on any error); also returns the model. */
 static sd_modes *modes_of(const char *text, sd_model **mout)
 {
+    sd_model *m = tm_load_buffer(text, strlen(text), "test.xmile");
     sd_diags *d = sd_diags_new();
-    sd_model *m = NULL;
-    int rc = sd_model_load_buffer(text, strlen(text), "test.xmile", d, &m);
-    if (rc != SD_OK)
-        sd_diags_print(d, stderr);
-    assert_int_equal(rc, SD_OK);
     sd_sim *s = sd_sim_new(m, NULL, d);
     assert_non_null(s);
     sd_modes *r = NULL;
-    rc = sd_modes_compute(s, NULL, d, &r);
+    int rc = sd_modes_compute(s, NULL, d, &r);
     if (rc != SD_OK)
         sd_diags_print(d, stderr);
     assert_int_equal(rc, SD_OK);
@@ -373,11 +361,8 @@ static void test_lotka_volterra_equilibrium(void **state)
 static void test_lotka_volterra_shipped(void **state)
 {
     (void)state;
+    sd_model *m = tm_load(SIMPLE_SOURCE_DIR "/models/examples/predator_prey.xmile");
     sd_diags *d = sd_diags_new();
-    sd_model *m = NULL;
-    assert_int_equal(sd_model_load(SIMPLE_SOURCE_DIR "/models/examples/predator_prey.xmile", d,
-                                   &m),
-                     SD_OK);
     sd_sim *s = sd_sim_new(m, NULL, d);
     sd_modes *r = NULL;
     assert_int_equal(sd_modes_compute(s, NULL, d, &r), SD_OK);
@@ -485,95 +470,23 @@ static void test_nan_jacobian(void **state)
 
 /* ---- the command line ---- */
 
-typedef struct {
-    int status; /* exit status */
-    char *out;  /* stdout, malloc'd */
-    char *err;  /* stderr, malloc'd */
-} proc;
+/* `simple modes ARGS...` from the source folder, its streams captured in r's folder. */
+#define MODES(r, ...) CR_DO((r), SIMPLE_BINARY, "modes", __VA_ARGS__)
 
-static char *slurp(const char *path)
+static void expect(const cr_run *r, int status, const char *in_out, const char *in_err)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    char *buf = malloc(1 << 16);
-    size_t n = buf ? fread(buf, 1, (1 << 16) - 1, f) : 0;
-    fclose(f);
-    if (buf)
-        buf[n] = '\0';
-    return buf;
-}
-
-static void write_text(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "w");
-    assert_non_null(f);
-    fputs(text, f);
-    assert_int_equal(fclose(f), 0);
-}
-
-/* Runs `simple modes ARGS...` in dir, its streams captured in files there. */
-static void run_modes(const char *dir, const char *const *args, proc *p)
-{
-    char outp[600], errp[600];
-    snprintf(outp, sizeof outp, "%s/stdout", dir);
-    snprintf(errp, sizeof errp, "%s/stderr", dir);
-    const char *argv[32] = {SIMPLE_BINARY, "modes"};
-    int n = 2;
-    for (; args[n - 2] && n < 31; n++)
-        argv[n] = args[n - 2];
-    argv[n] = NULL;
-    fflush(stdout);
-    fflush(stderr);
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        int fo = open(outp, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        int fe = open(errp, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        if (fo < 0 || fe < 0 || chdir(SIMPLE_SOURCE_DIR) != 0)
-            _exit(127);
-        dup2(fo, 1);
-        dup2(fe, 2);
-        execv(SIMPLE_BINARY, (char *const *)argv);
-        _exit(127);
-    }
-    int st;
-    assert_int_equal(waitpid(pid, &st, 0), pid);
-    p->status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    p->out = slurp(outp);
-    p->err = slurp(errp);
-    assert_non_null(p->out);
-    assert_non_null(p->err);
-    unlink(outp);
-    unlink(errp);
-}
-
-#define MODES(dir, p, ...)                                                                   \
-    do {                                                                                     \
-        const char *args_[] = {__VA_ARGS__, NULL};                                           \
-        run_modes((dir), args_, (p));                                                        \
-    } while (0)
-
-static void expect(const proc *p, int status, const char *in_out, const char *in_err)
-{
-    if (p->status != status || (in_out && !strstr(p->out, in_out)) ||
-        (in_err && !strstr(p->err, in_err))) {
-        print_error("exit %d (expected %d)\n--- stdout\n%s--- stderr\n%s---\n", p->status,
-                    status, p->out, p->err);
+    if (r->status != status || (in_out && !strstr(r->out, in_out)) ||
+        (in_err && !strstr(r->err, in_err))) {
+        print_error("exit %d (expected %d)\n--- stdout\n%s--- stderr\n%s---\n", r->status,
+                    status, r->out, r->err);
         fail();
     }
-}
-
-static void proc_free(proc *p)
-{
-    free(p->out);
-    free(p->err);
 }
 
 /* Line `row` (0: the header) of a CSV file, split at commas into at most 32 cells (empty ones kept). */
 static int csv_row(const char *path, int row, char cells[32][64])
 {
-    char *text = slurp(path);
+    char *text = cr_slurp(path);
     assert_non_null(text);
     char *line = text;
     for (int r = 0; r < row && line; r++) {
@@ -596,25 +509,21 @@ static int csv_row(const char *path, int row, char cells[32][64])
 static void test_cli(void **state)
 {
     (void)state;
-    char dir[] = "/tmp/simple-modes-XXXXXX";
-    assert_non_null(mkdtemp(dir));
-    char csv[600], model[600], nanmodel[600], empty[600];
-    snprintf(csv, sizeof csv, "%s/modes.csv", dir);
-    snprintf(model, sizeof model, "%s/spring.xmile", dir);
-    snprintf(nanmodel, sizeof nanmodel, "%s/nan.xmile", dir);
-    snprintf(empty, sizeof empty, "%s/empty.xmile", dir);
-    proc p;
+    cr_run *r = cr_new("modes");
+    assert_non_null(r);
+    r->cwd = SIMPLE_SOURCE_DIR;
+    const char *csv = cr_path(r, "modes.csv", 0), *model = cr_path(r, "spring.xmile", 1);
+    const char *nanmodel = cr_path(r, "nan.xmile", 2), *empty = cr_path(r, "empty.xmile", 3);
 
     /* the shipped oscillator: m = 1, k = 4; --set changes the frequency as sqrt(k/m) says */
     const double ks[] = {4, 9, 0.25};
     const char *sets[] = {NULL, "Spring Constant=9", "spring_constant=0.25"};
     for (int i = 0; i < 3; i++) {
         if (sets[i])
-            MODES(dir, &p, "models/examples/oscillator.xmile", "--set", sets[i], "-o", csv);
+            MODES(r, "models/examples/oscillator.xmile", "--set", sets[i], "-o", csv);
         else
-            MODES(dir, &p, "models/examples/oscillator.xmile", "-o", csv);
-        expect(&p, 0, "oscillatory modes: 1 pair (frequencies in Hz)", NULL);
-        proc_free(&p);
+            MODES(r, "models/examples/oscillator.xmile", "-o", csv);
+        expect(r, 0, "oscillatory modes: 1 pair (frequencies in Hz)", NULL);
         char cells[32][64];
         assert_int_equal(csv_row(csv, 1, cells), 11);
         assert_string_equal(cells[0], "oscillatory");
@@ -624,7 +533,7 @@ static void test_cli(void **state)
         assert_string_equal(cells[4], ""); /* no time constant for a pair */
         assert_close_rel(strtod(cells[6], NULL), sqrt(ks[i]), REL);
     }
-    char *table = slurp(csv);
+    char *table = cr_slurp(csv);
     assert_non_null(table);
     const char *head = "kind,frequency (Hz),damped frequency (Hz),damping ratio,"
                        "time constant (seconds),eigenvalue re,eigenvalue im,Position,Velocity,"
@@ -639,59 +548,50 @@ static void test_cli(void **state)
 
     /* a model written here: the mass through --set */
     char *text = spring_model(1, 0, 16);
-    write_text(model, text);
+    cr_put(model, text);
     free(text);
-    MODES(dir, &p, model, "--set", "m=4", "--eps", "1e-7");
-    expect(&p, 0, "0.3183099", NULL); /* sqrt(16/4) / (2 pi) */
-    proc_free(&p);
+    MODES(r, model, "--set", "m=4", "--eps", "1e-7");
+    expect(r, 0, "0.3183099", NULL); /* sqrt(16/4) / (2 pi) */
 
     /* no stocks: said, exit 0 */
     text = xmile("<aux name=\"k\"><eqn>3</eqn></aux>\n");
-    write_text(empty, text);
+    cr_put(empty, text);
     free(text);
-    MODES(dir, &p, empty);
-    expect(&p, 0, "no stocks", NULL);
-    proc_free(&p);
+    MODES(r, empty);
+    expect(r, 0, "no stocks", NULL);
 
     /* a NaN Jacobian: exit 1 naming the stock, no output file */
     text = xmile(nan_vars);
-    write_text(nanmodel, text);
+    cr_put(nanmodel, text);
     free(text);
-    MODES(dir, &p, nanmodel, "-o", csv);
-    expect(&p, 1, NULL, "'Level'");
-    proc_free(&p);
+    MODES(r, nanmodel, "-o", csv);
+    expect(r, 1, NULL, "'Level'");
     assert_int_equal(access(csv, F_OK), -1);
 
     /* bad model, bad usage: exit 2 */
-    MODES(dir, &p, "no/such/model.xmile");
-    expect(&p, 2, NULL, "no/such/model.xmile");
-    proc_free(&p);
-    write_text(empty, "<xmile><model><variables><stock name=\"x\"><eqn>1 +</eqn></stock>"
-                      "</variables></model></xmile>");
-    MODES(dir, &p, empty);
-    expect(&p, 2, NULL, "error");
-    proc_free(&p);
-    MODES(dir, &p, model, "--set", "nothing=1");
-    expect(&p, 2, NULL, "nothing");
-    proc_free(&p);
-    MODES(dir, &p, model, "--eps", "0");
-    expect(&p, 2, NULL, "--eps");
-    proc_free(&p);
-    MODES(dir, &p, model, "--frobnicate");
-    expect(&p, 2, NULL, "unknown option");
-    proc_free(&p);
+    MODES(r, "no/such/model.xmile");
+    expect(r, 2, NULL, "no/such/model.xmile");
+    cr_put(empty, "<xmile><model><variables><stock name=\"x\"><eqn>1 +</eqn></stock>"
+                  "</variables></model></xmile>");
+    MODES(r, empty);
+    expect(r, 2, NULL, "error");
+    MODES(r, model, "--set", "nothing=1");
+    expect(r, 2, NULL, "nothing");
+    MODES(r, model, "--eps", "0");
+    expect(r, 2, NULL, "--eps");
+    MODES(r, model, "--frobnicate");
+    expect(r, 2, NULL, "unknown option");
     const char *none[] = {NULL};
-    run_modes(dir, none, &p);
-    expect(&p, 2, NULL, "no model");
-    proc_free(&p);
-    MODES(dir, &p, "--help");
-    expect(&p, 0, "usage: simple modes", NULL);
-    proc_free(&p);
+    cr_do(r, SIMPLE_BINARY, "modes", none);
+    expect(r, 2, NULL, "no model");
+    MODES(r, "--help");
+    expect(r, 0, "usage: simple modes", NULL);
 
     unlink(model);
     unlink(nanmodel);
     unlink(empty);
-    assert_int_equal(rmdir(dir), 0);
+    assert_int_equal(rmdir(r->dir), 0); /* nothing else was left there */
+    assert_int_equal(cr_free(r), 0);
 }
 
 int main(void)

@@ -10,16 +10,9 @@
 
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 
+#include "clirun.h"
 #include "simple.h"
-
-#ifndef SIMPLE_SOURCE_DIR
-#define SIMPLE_SOURCE_DIR "."
-#endif
-#ifndef SIMPLE_BINARY
-#define SIMPLE_BINARY "simple"
-#endif
 
 #define DATA SIMPLE_SOURCE_DIR "/tests/data/mountlib"
 #define SHIPPED SIMPLE_SOURCE_DIR "/mountlib"
@@ -275,15 +268,18 @@ static void test_shipped_physics(void **state)
 
 /* ---- `simple mounts` ---- */
 
-/* Runs cmd in a shell; its stdout into out (NUL-terminated), its exit status returned. */
-static int run(const char *cmd, char *out, size_t size)
+/* Each test runs its commands in a scratch folder of its own, removed afterwards. */
+static int setup(void **state)
 {
-    FILE *p = popen(cmd, "r");
-    assert_non_null(p);
-    size_t n = fread(out, 1, size - 1, p);
-    out[n] = '\0';
-    int st = pclose(p);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    *state = cr_new("mountlib");
+    return *state ? 0 : -1;
+}
+
+/* Runs cmd in a shell, its streams captured in r (r->out); its exit status. */
+static int run(cr_run *r, const char *cmd)
+{
+    cr_assert_ran(r, cr_shell(r, cmd));
+    return r->status;
 }
 
 static int lines(const char *s)
@@ -296,17 +292,16 @@ static int lines(const char *s)
 
 static void test_cli(void **state)
 {
-    (void)state;
-    static char out[1 << 20];
-    const char *bin = getenv("SIMPLE_BINARY") ? getenv("SIMPLE_BINARY") : SIMPLE_BINARY;
+    cr_run *r = *state;
+    const char *bin = cr_binary();
     char cmd[2048];
     /* everything: a header line and one line per part */
     snprintf(cmd, sizeof cmd, "env -u SIMPLE_MOUNT_PATH %s mounts list", bin);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
-    assert_int_equal(lines(out), 261);
+    assert_int_equal(run(r, cmd), 0);
+    assert_int_equal(lines(r->out), 261);
     snprintf(cmd, sizeof cmd, "env -u SIMPLE_MOUNT_PATH %s mounts list --kind arch", bin);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
-    assert_int_equal(lines(out), 31);
+    assert_int_equal(run(r, cmd), 0);
+    assert_int_equal(lines(r->out), 31);
 
     /* --load and --frequency against the library computed here */
     sd_mountlib *lib = shipped();
@@ -323,82 +318,63 @@ static void test_cli(void **state)
     snprintf(cmd, sizeof cmd,
              "env -u SIMPLE_MOUNT_PATH %s mounts list --weight 350 --count 4 --frequency 6.3-6.7",
              bin);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
-    assert_int_equal(lines(out), inband + 1);
+    assert_int_equal(run(r, cmd), 0);
+    assert_int_equal(lines(r->out), inband + 1);
     snprintf(cmd, sizeof cmd, "env -u SIMPLE_MOUNT_PATH %s mounts list --load 87.5", bin);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
-    assert_int_equal(lines(out), inload + 1);
+    assert_int_equal(run(r, cmd), 0);
+    assert_int_equal(lines(r->out), inload + 1);
 
     /* a user folder comes first and adds its parts; a bad file is reported, the rest listed */
     snprintf(cmd, sizeof cmd,
              "SIMPLE_MOUNT_PATH=%s/good %s mounts list --mount-path %s/bad 2>&1 | grep -c "
              "'^LIN-100 \\|^SOFT-1 \\|^GOOD-AFTER \\|bad.mnt:30: error'",
              DATA, bin, DATA);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
-    assert_string_equal(out, "4\n");
+    assert_int_equal(run(r, cmd), 0);
+    assert_string_equal(r->out, "4\n");
     snprintf(cmd, sizeof cmd,
              "env -u SIMPLE_MOUNT_PATH %s mounts list --mount-path %s/bad >/dev/null 2>&1", bin,
              DATA);
-    assert_int_equal(run(cmd, out, sizeof out), 2);
+    assert_int_equal(run(r, cmd), 2);
 
     /* show: a known part, and an unknown one with the closest names */
     snprintf(cmd, sizeof cmd, "%s mounts show LIN-100 --mount-path %s/good", bin, DATA);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
-    assert_non_null(strstr(out, "kind        helical-wire-rope\n"));
-    assert_non_null(strstr(out, "ct             0.15          1                100\n"));
+    assert_int_equal(run(r, cmd), 0);
+    assert_non_null(strstr(r->out, "kind        helical-wire-rope\n"));
+    assert_non_null(strstr(r->out, "ct             0.15          1                100\n"));
     snprintf(cmd, sizeof cmd, "env -u SIMPLE_MOUNT_PATH %s mounts show HWR120-20 2>&1", bin);
-    assert_int_equal(run(cmd, out, sizeof out), 2);
-    assert_string_equal(out, "simple: error: mounts: no part 'HWR120-20' in the library (did you "
-                             "mean HWR0120-20, HWR0120-10, HWR0120-25?)\n");
-}
-
-/* The whole file (malloc'd, NUL-terminated), or NULL. */
-static char *slurp_file(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    rewind(f);
-    char *buf = malloc((size_t)n + 1);
-    if (buf) {
-        size_t k = fread(buf, 1, (size_t)n, f);
-        buf[k] = '\0';
-    }
-    fclose(f);
-    return buf;
+    assert_int_equal(run(r, cmd), 2);
+    assert_string_equal(r->out, "simple: error: mounts: no part 'HWR120-20' in the library (did "
+                                "you mean HWR0120-20, HWR0120-10, HWR0120-25?)\n");
 }
 
 /* `mounts apply` then `run` equals `run --mount` byte for byte; the applied file loads with no
  * message and still holds the template's comments; an unknown TYPE or part is refused. */
 static void test_apply(void **state)
 {
-    (void)state;
-    static char out[1 << 16];
-    const char *bin = getenv("SIMPLE_BINARY") ? getenv("SIMPLE_BINARY") : SIMPLE_BINARY;
-    char dir[] = "/tmp/test_mountlib_XXXXXX", cmd[4096];
-    assert_non_null(mkdtemp(dir));
+    cr_run *r = *state;
+    const char *bin = cr_binary();
+    const char *dir = r->dir;
+    char cmd[4096];
     const char *tmpl = SIMPLE_SOURCE_DIR "/models/simple/simple.xmile";
     const char *mounts = "--mount base=HWR0077-25 --mount sway=CWR0040-100";
     snprintf(cmd, sizeof cmd, "env -u SIMPLE_MOUNT_PATH %s mounts apply %s %s -o %s/new.xmile",
              bin, tmpl, mounts, dir);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
+    assert_int_equal(run(r, cmd), 0);
     snprintf(cmd, sizeof cmd, "%s check %s/new.xmile 2>&1", bin, dir);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
-    assert_null(strstr(out, "warning"));
-    assert_null(strstr(out, "error"));
+    assert_int_equal(run(r, cmd), 0);
+    assert_null(strstr(r->out, "warning"));
+    assert_null(strstr(r->out, "error"));
     snprintf(cmd, sizeof cmd,
              "cd %s && %s run new.xmile --stop 0.05 -o a.csv >/dev/null && "
              "env -u SIMPLE_MOUNT_PATH %s run %s --stop 0.05 -o b.csv %s >/dev/null && "
              "%s run %s --stop 0.05 -o c.csv >/dev/null && cmp a.csv b.csv && "
              "! cmp -s a.csv c.csv",
              dir, bin, bin, tmpl, mounts, bin, tmpl);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
+    assert_int_equal(run(r, cmd), 0);
 
     /* the new file: the part's values in place, the template's comments kept, nothing left over */
     snprintf(cmd, sizeof cmd, "%s/new.xmile", dir);
-    char *x = slurp_file(cmd), *t = slurp_file(tmpl);
+    char *x = cr_slurp(cmd), *t = cr_slurp(tmpl);
     assert_non_null(x);
     assert_non_null(t);
     assert_non_null(strstr(x, "<element subscript=\"base\"><eqn>2.5</eqn></element>"));
@@ -409,26 +385,24 @@ static void test_apply(void **state)
     free(x);
     free(t);
     snprintf(cmd, sizeof cmd, "ls %s | tr '\\n' ' '", dir);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
-    assert_string_equal(out, "a.csv b.csv c.csv new.xmile ");
+    assert_int_equal(run(r, cmd), 0);
+    assert_string_equal(r->out, "a.csv b.csv c.csv new.xmile ");
 
     /* errors: exit 2, no file */
     snprintf(cmd, sizeof cmd,
              "env -u SIMPLE_MOUNT_PATH %s mounts apply %s --mount bse=HWR0077-25 -o %s/bad.xmile "
              "2>&1", bin, tmpl, dir);
-    assert_int_equal(run(cmd, out, sizeof out), 2);
-    assert_string_equal(out, "simple: error: --mount: 'bse' is not a MountType of the model (its "
-                             "mount types are base, sway, type3, type4)\n");
+    assert_int_equal(run(r, cmd), 2);
+    assert_string_equal(r->out, "simple: error: --mount: 'bse' is not a MountType of the model "
+                                "(its mount types are base, sway, type3, type4)\n");
     snprintf(cmd, sizeof cmd,
              "env -u SIMPLE_MOUNT_PATH %s run %s --stop 0.01 -o %s/bad.csv --mount base=HWR120-20 "
              "2>&1", bin, tmpl, dir);
-    assert_int_equal(run(cmd, out, sizeof out), 2);
-    assert_string_equal(out, "simple: error: --mount: no part 'HWR120-20' in the library (did you "
-                             "mean HWR0120-20, HWR0120-10, HWR0120-25?)\n");
+    assert_int_equal(run(r, cmd), 2);
+    assert_string_equal(r->out, "simple: error: --mount: no part 'HWR120-20' in the library (did "
+                                "you mean HWR0120-20, HWR0120-10, HWR0120-25?)\n");
     snprintf(cmd, sizeof cmd, "test ! -e %s/bad.xmile && test ! -e %s/bad.csv", dir, dir);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
+    assert_int_equal(run(r, cmd), 0);
 }
 
 /* `mounts import`: a vendor CSV becomes a part that loads, with the CT curve cut at the strokes
@@ -436,11 +410,10 @@ static void test_apply(void **state)
  * refused and leaves the file as it was. */
 static void test_import(void **state)
 {
-    (void)state;
-    static char out[1 << 16];
-    const char *bin = getenv("SIMPLE_BINARY") ? getenv("SIMPLE_BINARY") : SIMPLE_BINARY;
-    char dir[] = "/tmp/test_mountlib_XXXXXX", cmd[4096], path[256];
-    assert_non_null(mkdtemp(dir));
+    cr_run *r = *state;
+    const char *bin = cr_binary();
+    const char *dir = r->dir;
+    char cmd[4096], path[512];
     snprintf(path, sizeof path, "%s/vendor.csv", dir);
     FILE *f = fopen(path, "w");
     assert_non_null(f);
@@ -456,17 +429,17 @@ static void test_import(void **state)
                        "--damping 0.12 --damping-ct 0.15";
     snprintf(cmd, sizeof cmd, "%s mounts import %s --name VEND-100 %s -o %s/user.mnt", bin, path,
              opts, dir);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
+    assert_int_equal(run(r, cmd), 0);
     snprintf(cmd, sizeof cmd, "%s mounts import %s --name VEND-101 %s -o %s/user.mnt", bin, path,
              opts, dir);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
+    assert_int_equal(run(r, cmd), 0);
     snprintf(path, sizeof path, "%s/user.mnt", dir);
-    char *before = slurp_file(path);
+    char *before = cr_slurp(path);
     assert_non_null(before);
     snprintf(cmd, sizeof cmd, "%s mounts import %s/vendor.csv --name VEND-100 %s -o %s 2>&1",
              bin, dir, opts, path);
-    assert_int_equal(run(cmd, out, sizeof out), 2);
-    char *after = slurp_file(path);
+    assert_int_equal(run(r, cmd), 2);
+    char *after = cr_slurp(path);
     assert_string_equal(before, after);
     free(before);
     free(after);
@@ -512,10 +485,8 @@ static void test_import(void **state)
     /* the user library is searched first */
     snprintf(cmd, sizeof cmd, "SIMPLE_MOUNT_PATH=%s %s mounts list | grep -c '^VEND-10'", path,
              bin);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
-    assert_string_equal(out, "2\n");
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    assert_int_equal(run(cmd, out, sizeof out), 0);
+    assert_int_equal(run(r, cmd), 0);
+    assert_string_equal(r->out, "2\n");
 }
 
 int main(void)
@@ -526,9 +497,9 @@ int main(void)
         cmocka_unit_test(test_suggest),
         cmocka_unit_test(test_shipped_eq11),
         cmocka_unit_test(test_shipped_physics),
-        cmocka_unit_test(test_cli),
-        cmocka_unit_test(test_apply),
-        cmocka_unit_test(test_import),
+        cmocka_unit_test_setup_teardown(test_cli, setup, cr_teardown),
+        cmocka_unit_test_setup_teardown(test_apply, setup, cr_teardown),
+        cmocka_unit_test_setup_teardown(test_import, setup, cr_teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -29,10 +29,8 @@
 #include "clirun.h"
 #include "rows.h"
 #include "simple.h"
+#include "testmodel.h"
 
-#ifndef SIMPLE_SOURCE_DIR
-#define SIMPLE_SOURCE_DIR "."
-#endif
 #define NV_EXAMPLES SIMPLE_SOURCE_DIR "/models/examples"
 #define NV_TEMPLATE SIMPLE_SOURCE_DIR "/models/simple/simple.xmile"
 #define NV_DATA SIMPLE_SOURCE_DIR "/tests/data/native"
@@ -292,18 +290,6 @@ static int nv_compare(const sd_model *m, const char *label, const nv_cfg *c, int
     return verdict;
 }
 
-static sd_model *nv_load(const char *path)
-{
-    sd_diags *d = sd_diags_new();
-    sd_model *m = NULL;
-    int rc = sd_model_load(path, d, &m);
-    if (rc != SD_OK)
-        sd_diags_print(d, stderr);
-    assert_int_equal(rc, SD_OK);
-    sd_diags_free(d);
-    return m;
-}
-
 static const int NV_METHODS[] = {SD_EULER, SD_RK2,  SD_RK2_HEUN,   SD_RK4,
                                  SD_RK45,  SD_CVODE, SD_CVODE_ADAMS};
 #define NV_NMETHODS ((int)(sizeof NV_METHODS / sizeof NV_METHODS[0]))
@@ -318,7 +304,7 @@ static int nv_compare_files(const char *pattern, int *cases)
     nv_job *jobs = calloc(g.gl_pathc, sizeof *jobs);
     assert_true(models && jobs);
     for (size_t i = 0; i < g.gl_pathc; i++) {
-        models[i] = nv_load(g.gl_pathv[i]);
+        models[i] = tm_load(g.gl_pathv[i]);
         jobs[i] = (nv_job){models[i], {NAN, -1, 0, NULL, 0}};
     }
     nv_warm(jobs, (int)g.gl_pathc);
@@ -357,7 +343,7 @@ static void test_examples(void **state)
 static void test_template(void **state)
 {
     (void)state;
-    sd_model *m = nv_load(NV_TEMPLATE);
+    sd_model *m = tm_load(NV_TEMPLATE);
     nv_set all[16];
     char names[16][32];
     for (int i = 0; i < 16; i++) {
@@ -397,18 +383,6 @@ static void test_template(void **state)
 }
 
 /* ---- 2. the conformance suite ---- */
-
-static const char *nv_suite_dir(void)
-{
-    const char *dir = getenv("SIMPLE_CONFORMANCE_DIR");
-    if (dir && *dir)
-        return dir;
-#ifdef SIMPLE_CONFORMANCE_DIR
-    return SIMPLE_CONFORMANCE_DIR;
-#else
-    return SIMPLE_SOURCE_DIR "/../shared/conformance";
-#endif
-}
 
 /* The suite's models, from its index: "folder TAB model model ... TAB output" a line, after
  * a header line "dir ...". */
@@ -455,7 +429,7 @@ static void nv_suite_read(nv_suite *t, const char *dir, FILE *index)
 static void test_conformance(void **state)
 {
     (void)state;
-    const char *dir = nv_suite_dir();
+    const char *dir = tm_suite_dir();
     char index[2048];
     snprintf(index, sizeof index, "%s/XMILE-INDEX.tsv", dir);
     FILE *f = fopen(index, "r");
@@ -547,7 +521,7 @@ static void test_shapes(void **state)
 static void test_random_seeds(void **state)
 {
     (void)state;
-    sd_model *m = nv_load(NV_DATA "/random.xmile");
+    sd_model *m = tm_load(NV_DATA "/random.xmile");
     static const unsigned long seeds[] = {1, 12345, 4000000007ul};
     int failed = 0;
     for (size_t i = 0; i < sizeof seeds / sizeof seeds[0]; i++) {
@@ -579,7 +553,7 @@ static void test_nan(void **state)
         char path[1024], expect[1400];
         snprintf(path, sizeof path, "%s/nan/%s", NV_DATA, cases[i].file);
         snprintf(expect, sizeof expect, "%s:%s\n", path, cases[i].message);
-        sd_model *m = nv_load(path);
+        sd_model *m = tm_load(path);
         for (int k = 0; k < NV_NMETHODS; k++) {
             nv_cfg c = {NAN, NV_METHODS[k], 0, NULL, 0};
             nv_out vm, nt;
@@ -634,7 +608,7 @@ static void nv_expect_native(const sd_model *m, const char *label, const nv_out 
 static void test_rerun(void **state)
 {
     (void)state;
-    sd_model *m = nv_load(NV_DATA "/delays.xmile");
+    sd_model *m = tm_load(NV_DATA "/delays.xmile");
     static const nv_set longer[] = {{"delay time", 3.5}};
     nv_cfg plain = {NAN, SD_RK4, 0, NULL, 0}, set = {NAN, SD_RK4, 0, longer, 1};
     nv_out vm, vm_set, nt;
@@ -785,7 +759,7 @@ static void nv_expect_fallback(const sd_model *m, const char *label, const nv_ou
 static void test_cache(void **state)
 {
     nv_fixture *fx = *state;
-    sd_model *m = nv_load(NV_TEACUP);
+    sd_model *m = tm_load(NV_TEACUP);
     static const nv_set warm[] = {{"Room Temperature", 65}};
     nv_cfg plain = {NAN, -1, 0, NULL, 0}, set = {NAN, -1, 0, warm, 1};
     nv_out vm, vm_set, nt;
@@ -881,7 +855,7 @@ static void nv_copy(const char *from, const char *to)
 static void test_stale_cache(void **state)
 {
     nv_fixture *fx = *state;
-    sd_model *m = nv_load(NV_TEACUP);
+    sd_model *m = tm_load(NV_TEACUP);
     static const nv_set warm[] = {{"Room Temperature", 65}};
     nv_cfg plain = {NAN, -1, 0, NULL, 0}, set = {NAN, -1, 0, warm, 1};
     nv_out vm, nt;

@@ -25,7 +25,9 @@
 
 #include <gsl/gsl_rng.h>
 
+#include "rows.h"
 #include "simple.h"
+#include "testmodel.h"
 
 /* ---- models and runs ---- */
 
@@ -44,58 +46,17 @@ static sd_model *load_vars(const char *variables)
     strcpy(text, head);
     strcat(text, variables);
     strcat(text, tail);
-    sd_diags *d = sd_diags_new();
-    sd_model *m = NULL;
-    int rc = sd_model_load_buffer(text, len, "random.xmile", d, &m);
-    if (rc != SD_OK)
-        sd_diags_print(d, stderr);
-    assert_int_equal(rc, SD_OK);
-    sd_diags_free(d);
+    sd_model *m = tm_load_buffer(text, len, "random.xmile");
     free(text);
     return m;
 }
 
 /* Every saved row of a run: time, then the values. */
-typedef struct {
-    double *v;    /* rows * (1 + ncols) */
-    size_t n;     /* doubles used */
-    size_t cap;   /* doubles allocated */
-    int ncols;    /* values per row */
-    int overflow; /* could not grow */
-} rows;
-
-static int keep_row(void *user, double time, const double *values, int nvalues)
-{
-    rows *r = user;
-    size_t need = r->n + 1 + (size_t)nvalues;
-    if (need > r->cap) {
-        size_t cap = r->cap ? r->cap : 4096;
-        while (cap < need)
-            cap *= 2;
-        double *v = realloc(r->v, cap * sizeof(double));
-        if (!v) {
-            r->overflow = 1;
-            return 1;
-        }
-        r->v = v;
-        r->cap = cap;
-    }
-    r->ncols = nvalues;
-    r->v[r->n++] = time;
-    memcpy(r->v + r->n, values, (size_t)nvalues * sizeof(double));
-    r->n += (size_t)nvalues;
-    return 0;
-}
+typedef tr_flat rows; /* tests/rows.c keeps the rows, without cmocka */
 
 static size_t nrows(const rows *r) { return r->ncols ? r->n / (size_t)(1 + r->ncols) : 0; }
 static double at(const rows *r, size_t k, int col) { return r->v[k * (size_t)(1 + r->ncols) + 1 + (size_t)col]; }
 static double time_at(const rows *r, size_t k) { return r->v[k * (size_t)(1 + r->ncols)]; }
-
-static int same_rows(const rows *a, const rows *b)
-{
-    return a->n == b->n && !a->overflow && !b->overflow &&
-           memcmp(a->v, b->v, a->n * sizeof(double)) == 0;
-}
 
 /* How a run is set up. */
 typedef struct {
@@ -110,7 +71,7 @@ static int run_sim(sd_sim *s, rows *r, sd_diags *d)
 {
     r->n = 0;
     r->overflow = 0;
-    return sd_sim_run(s, keep_row, r, d);
+    return sd_sim_run(s, tr_keep_flat, r, d);
 }
 
 /* A new simulation of m under o, run once into r; returns the status (SD_EMODEL when the
@@ -334,7 +295,7 @@ static void test_reproducible(void **state)
     rows a = {0}, b = {0}, c = {0};
     run_ok(m, &o42, &a);
     run_ok(m, &o42, &b);
-    assert_true(same_rows(&a, &b));
+    assert_true(tr_same_flat(&a, &b));
 
     /* the same simulation run again starts over: stream reseeded, held values forgotten */
     sd_sim_options so;
@@ -345,7 +306,7 @@ static void test_reproducible(void **state)
     assert_non_null(s);
     for (int i = 0; i < 2; i++) {
         assert_int_equal(run_sim(s, &b, d), SD_OK);
-        assert_true(same_rows(&a, &b));
+        assert_true(tr_same_flat(&a, &b));
     }
     sd_sim_free(s);
     sd_diags_free(d);
@@ -550,7 +511,7 @@ static void *run_job(void *arg)
     job *j = arg;
     rows r = {0};
     j->rc = run_once(j->m, &j->o, &r);
-    j->same = same_rows(&r, j->expect);
+    j->same = tr_same_flat(&r, j->expect);
     free(r.v);
     return NULL;
 }
@@ -563,7 +524,7 @@ static void test_threads(void **state)
     rows ref[2] = {{0}, {0}};
     for (int i = 0; i < 2; i++)
         run_ok(m, &o[i], &ref[i]);
-    assert_false(same_rows(&ref[0], &ref[1]));
+    assert_false(tr_same_flat(&ref[0], &ref[1]));
 
     job jobs[NTHREADS];
     pthread_t th[NTHREADS];

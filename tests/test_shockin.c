@@ -9,18 +9,13 @@
 #include "testutil.h"
 
 #include <dirent.h>
-#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include "clirun.h"
 #include "simple.h"
-
-#ifndef SIMPLE_BINARY
-#define SIMPLE_BINARY "simple"
-#endif
 
 #define PI 3.14159265358979323846
 #define G 386.0886
@@ -501,92 +496,11 @@ static void test_import_at_rest(void **state)
 
 /* ---- the command line ---- */
 
-typedef struct {
-    char dir[256]; /* scratch folder */
-    int status;    /* exit status */
-    char *out;     /* stdout */
-    char *err;     /* stderr */
-} cli;
-
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *buf = malloc((size_t)n + 1);
-    assert_non_null(buf);
-    size_t k = fread(buf, 1, (size_t)n, f);
-    buf[k] = '\0';
-    fclose(f);
-    return buf;
-}
-
-static void cli_path(const cli *c, const char *name, char *buf, size_t size)
-{
-    snprintf(buf, size, "%s/%s", c->dir, name);
-}
-
-/* Runs SIMPLE_BINARY with args (NULL-terminated), in the scratch folder. */
-static void run(cli *c, const char *const *args)
-{
-    free(c->out);
-    free(c->err);
-    char o[300], e[300];
-    cli_path(c, ".stdout", o, sizeof o);
-    cli_path(c, ".stderr", e, sizeof e);
-    const char *argv[40];
-    int n = 0;
-    const char *bin = getenv("SIMPLE_BINARY");
-    argv[n++] = bin && *bin ? bin : SIMPLE_BINARY;
-    for (; args[n - 1] && n < 39; n++)
-        argv[n] = args[n - 1];
-    argv[n] = NULL;
-    fflush(stdout);
-    fflush(stderr);
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        int fo = open(o, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        int fe = open(e, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        if (fo < 0 || fe < 0 || chdir(c->dir) != 0)
-            _exit(127);
-        dup2(fo, 1);
-        dup2(fe, 2);
-        execv(argv[0], (char *const *)argv);
-        _exit(127);
-    }
-    int st;
-    assert_int_equal(waitpid(pid, &st, 0), pid);
-    c->status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    c->out = slurp(o);
-    c->err = slurp(e);
-    unlink(o);
-    unlink(e);
-    assert_non_null(c->out);
-    assert_non_null(c->err);
-}
-
-#define RUN(c, ...)                                                                          \
-    do {                                                                                     \
-        const char *args_[] = {__VA_ARGS__, NULL};                                           \
-        run((c), args_);                                                                     \
-    } while (0)
-
-/* Exit status, and stderr exactly err (when not NULL). */
-static void expect(const cli *c, int status, const char *err)
-{
-    if (c->status != status || (err && strcmp(c->err, err) != 0)) {
-        print_error("exit %d (expected %d)\n--- stderr\n%s--- expected\n%s--- stdout\n%s---\n",
-                    c->status, status, c->err, err ? err : "(any)\n", c->out);
-        fail();
-    }
-}
+/* Runs the simple binary with args in the scratch folder c->dir. */
+#define RUN(c, ...) CR_DO((c), cr_binary(), NULL, __VA_ARGS__)
 
 /* The names in the scratch folder, sorted, space-separated. */
-static void expect_files(const cli *c, const char *want)
+static void expect_files(const cr_run *c, const char *want)
 {
     struct dirent **names;
     int n = scandir(c->dir, &names, NULL, alphasort);
@@ -608,12 +522,11 @@ static void expect_files(const cli *c, const char *want)
 }
 
 /* Reads a two-column CSV with a header: returns the rows; *header gets the first line. */
-static int read_two(const cli *c, const char *name, double *x, double *y, int max, char *header,
+static int read_two(cr_run *c, const char *name, double *x, double *y, int max, char *header,
                     size_t hsize)
 {
-    char path[400], line[400];
-    cli_path(c, name, path, sizeof path);
-    FILE *f = fopen(path, "r");
+    char line[400];
+    FILE *f = fopen(cr_path(c, name, 3), "r"); /* slot 3: the tests use the others */
     assert_non_null(f);
     assert_non_null(fgets(line, sizeof line, f));
     line[strcspn(line, "\n")] = '\0';
@@ -631,49 +544,25 @@ static int read_two(const cli *c, const char *name, double *x, double *y, int ma
 
 static int cli_setup(void **state)
 {
-    cli *c = calloc(1, sizeof *c);
+    cr_run *c = cr_new("input");
     if (!c)
         return -1;
-    const char *tmp = getenv("TMPDIR");
-    snprintf(c->dir, sizeof c->dir, "%s/simple-input-XXXXXX", tmp && *tmp ? tmp : "/tmp");
-    if (!mkdtemp(c->dir))
-        return -1;
+    c->cwd = c->dir; /* the file names the tests pass are relative to it */
     *state = c;
-    return 0;
-}
-
-static int cli_teardown(void **state)
-{
-    cli *c = *state;
-    DIR *d = opendir(c->dir);
-    struct dirent *e;
-    while (d && (e = readdir(d))) {
-        char p[600];
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
-        snprintf(p, sizeof p, "%s/%s", c->dir, e->d_name);
-        unlink(p);
-    }
-    if (d)
-        closedir(d);
-    rmdir(c->dir);
-    free(c->out);
-    free(c->err);
-    free(c);
     return 0;
 }
 
 static void test_cli_generate(void **state)
 {
-    cli *c = *state;
+    cr_run *c = *state;
     static double x[30000], y[30000];
     char header[400];
     RUN(c, "input", "--help");
-    expect(c, 0, "");
+    cr_expect(c, 0, "");
     assert_true(strncmp(c->out, "usage: simple input KIND", 24) == 0);
 
     RUN(c, "input", "halfsine", "--peak", "50", "--width", "0.011", "-o", "hs.csv");
-    expect(c, 0, "");
+    cr_expect(c, 0, "");
     assert_non_null(strstr(c->out, "-> hs.csv"));
     int n = read_two(c, "hs.csv", x, y, 30000, header, sizeof header);
     assert_string_equal(header, "time,velocity [in/s]");
@@ -683,38 +572,33 @@ static void test_cli_generate(void **state)
     assert_close_rel(y[n - 1], 2 * 50 * G * 0.011 / PI, 1e-15);
 
     RUN(c, "input", "mwsm", "--height", "3ft", "-o", "m.csv");
-    expect(c, 0, "");
+    cr_expect(c, 0, "");
     assert_non_null(strstr(c->out, "SYNTHETIC SURROGATE"));
     n = read_two(c, "m.csv", x, y, 30000, header, sizeof header);
     assert_string_equal(header, "time,velocity [in/s] (synthetic surrogate)");
     /* 36 in and 3 ft are the same drop. */
     RUN(c, "input", "mwsm", "--height", "36", "-o", "m36.csv");
-    expect(c, 0, "");
-    char a[400], b[400];
-    cli_path(c, "m.csv", a, sizeof a);
-    cli_path(c, "m36.csv", b, sizeof b);
-    char *ta = slurp(a), *tb = slurp(b);
+    cr_expect(c, 0, "");
+    char *ta = cr_slurp(cr_path(c, "m.csv", 0)), *tb = cr_slurp(cr_path(c, "m36.csv", 1));
     assert_string_equal(ta, tb);
     free(ta);
     free(tb);
     /* Longer than the table's travel: said. */
     RUN(c, "input", "mwsm", "--height", "3ft", "--duration", "0.1", "-o", "m.csv");
-    expect(c, 0,
-           "simple: warning: input mwsm: the anvil table reaches its 3 in travel at 0.04816 s; "
-           "the record goes on as if there were no stops\n");
+    cr_expect(c, 0,
+              "simple: warning: input mwsm: the anvil table reaches its 3 in travel at 0.04816 s; "
+              "the record goes on as if there were no stops\n");
 
     RUN(c, "input", "dsf", "--tuned", "14", "--standoff", "25", "--component", "wx",
         "--quantity", "acceleration", "-o", "w.tsv");
-    expect(c, 0, "");
-    char wpath[400];
-    cli_path(c, "w.tsv", wpath, sizeof wpath);
-    char *wtext = slurp(wpath);
+    cr_expect(c, 0, "");
+    char *wtext = cr_slurp(cr_path(c, "w.tsv", 0));
     assert_true(strncmp(wtext, "time\tangular acceleration [rad/s^2] (synthetic surrogate)\n",
                         57) == 0);
     free(wtext);
 
     RUN(c, "input", "step", "--velocity", "120", "--quantity", "acceleration", "-o", "s.csv");
-    expect(c, 0, "");
+    cr_expect(c, 0, "");
     n = read_two(c, "s.csv", x, y, 30000, header, sizeof header);
     assert_string_equal(header, "time,acceleration [g]");
     assert_close_rel(y[0], 120 / 1e-4 / G, 1e-12);
@@ -724,52 +608,51 @@ static void test_cli_generate(void **state)
 
 static void test_cli_errors(void **state)
 {
-    cli *c = *state;
+    cr_run *c = *state;
     RUN(c, "input");
-    expect(c, 2, "simple: error: input: no kind given (see simple input --help)\n");
+    cr_expect(c, 2, "simple: error: input: no kind given (see simple input --help)\n");
     RUN(c, "input", "wobble", "-o", "x.csv");
-    expect(c, 2, "simple: error: input: unknown kind 'wobble' (halfsine, haversine, sawtooth, "
-                 "rectangle, step, rotation, drop, mwsm, dsf, import)\n");
+    cr_expect(c, 2, "simple: error: input: unknown kind 'wobble' (halfsine, haversine, sawtooth, "
+                    "rectangle, step, rotation, drop, mwsm, dsf, import)\n");
     RUN(c, "input", "halfsine", "--width", "0.011", "-o", "x.csv");
-    expect(c, 2, "simple: error: input halfsine: --peak is required (the peak acceleration, "
-                 "g)\n");
+    cr_expect(c, 2, "simple: error: input halfsine: --peak is required (the peak acceleration, "
+                    "g)\n");
     RUN(c, "input", "halfsine", "--peak", "abc", "--width", "0.011", "-o", "x.csv");
-    expect(c, 2, "simple: error: input halfsine: --peak needs a number, not 'abc'\n");
+    cr_expect(c, 2, "simple: error: input halfsine: --peak needs a number, not 'abc'\n");
     RUN(c, "input", "halfsine", "--peak", "50", "--width", "-1", "-o", "x.csv");
-    expect(c, 2, "simple: error: input halfsine: --width must be positive, not -1\n");
+    cr_expect(c, 2, "simple: error: input halfsine: --width must be positive, not -1\n");
     RUN(c, "input", "halfsine", "--peak", "50", "--width", "0.011", "--height", "3", "-o",
         "x.csv");
-    expect(c, 2, "simple: error: input halfsine: --height does not apply to halfsine (it is an "
-                 "option of drop, mwsm)\n");
+    cr_expect(c, 2, "simple: error: input halfsine: --height does not apply to halfsine (it is an "
+                    "option of drop, mwsm)\n");
     RUN(c, "input", "halfsine", "--peak", "50", "--width", "0.011");
-    expect(c, 2, "simple: error: input halfsine: -o OUT.csv is required\n");
+    cr_expect(c, 2, "simple: error: input halfsine: -o OUT.csv is required\n");
     RUN(c, "input", "halfsine", "--peak", "50", "--width", "0.011", "--bogus", "1", "-o", "x");
-    expect(c, 2, "simple: error: input halfsine: unknown option '--bogus' (see simple input "
-                 "--help)\n");
+    cr_expect(c, 2, "simple: error: input halfsine: unknown option '--bogus' (see simple input "
+                    "--help)\n");
     RUN(c, "input", "halfsine", "--peak", "50", "--width", "0.011", "--dt", "0.005", "-o", "x");
-    expect(c, 2, "simple: error: input halfsine: --dt is too coarse: 0.005 s: at most 0.0011 s "
-                 "resolves the pulse\n");
+    cr_expect(c, 2, "simple: error: input halfsine: --dt is too coarse: 0.005 s: at most 0.0011 s "
+                    "resolves the pulse\n");
     RUN(c, "input", "drop", "--height", "3yd", "-o", "x.csv");
-    expect(c, 2, "simple: error: input drop: --height needs a length (inches: 36, 36in or 3ft), "
-                 "not '3yd'\n");
+    cr_expect(c, 2, "simple: error: input drop: --height needs a length (inches: 36, 36in or 3ft), "
+                    "not '3yd'\n");
     RUN(c, "input", "drop", "--height", "36", "--rebound", "1.5", "-o", "x.csv");
-    expect(c, 2, "simple: error: input drop: --rebound out of range: 1.5 (the coefficient of "
-                 "restitution from 0 to 1)\n");
+    cr_expect(c, 2, "simple: error: input drop: --rebound out of range: 1.5 (the coefficient of "
+                    "restitution from 0 to 1)\n");
     RUN(c, "input", "dsf", "--standoff", "40", "-o", "x.csv");
-    expect(c, 2, "simple: error: input dsf: --tuned is required (the deck's tuned frequency, "
-                 "Hz)\nsimple: error: input dsf: --standoff out of range: 40 (the charge "
-                 "standoff, ft from 20 to 30)\n");
+    cr_expect(c, 2, "simple: error: input dsf: --tuned is required (the deck's tuned frequency, "
+                    "Hz)\nsimple: error: input dsf: --standoff out of range: 40 (the charge "
+                    "standoff, ft from 20 to 30)\n");
     RUN(c, "input", "dsf", "--tuned", "14", "--standoff", "20", "--component", "vx", "-o", "x");
-    expect(c, 2, "simple: error: input dsf: unknown --component 'vx' (vz, fsp, vy or wx)\n");
+    cr_expect(c, 2, "simple: error: input dsf: unknown --component 'vx' (vz, fsp, vy or wx)\n");
     RUN(c, "input", "mwsm", "--height", "3ft", "--kickoff", "0.9", "-o", "x.csv");
-    expect(c, 2, "simple: error: input mwsm: --kickoff out of range: 0.9: with these weights it "
-                 "lies between 0.4 (a plastic impact) and 0.8 (an elastic one)\n");
+    cr_expect(c, 2, "simple: error: input mwsm: --kickoff out of range: 0.9: with these weights it "
+                    "lies between 0.4 (a plastic impact) and 0.8 (an elastic one)\n");
     /* Output to a folder: refused, nothing left behind. */
-    char sub[400];
-    cli_path(c, "folder", sub, sizeof sub);
+    const char *sub = cr_path(c, "folder", 0);
     assert_int_equal(mkdir(sub, 0700), 0);
     RUN(c, "input", "step", "--velocity", "10", "-o", "folder");
-    expect(c, 2, "folder: error: the output is a folder, not a file\n");
+    cr_expect(c, 2, "folder: error: the output is a folder, not a file\n");
     rmdir(sub);
     expect_files(c, "");
 }
@@ -777,11 +660,10 @@ static void test_cli_errors(void **state)
 /* The half-sine of test_import_baselines as a CSV file in g, imported end to end. */
 static void test_cli_import(void **state)
 {
-    cli *c = *state;
+    cr_run *c = *state;
     double *t, *a;
     int n = imp_record(0.2 * G, 3 * G, 0, 0, &t, &a);
-    char path[400];
-    cli_path(c, "rec.csv", path, sizeof path);
+    const char *path = cr_path(c, "rec.csv", 0);
     FILE *f = fopen(path, "w");
     assert_non_null(f);
     fprintf(f, "# a half-sine with drift\nTime (s),Accel Z [g]\n");
@@ -793,7 +675,7 @@ static void test_cli_import(void **state)
 
     RUN(c, "input", "import", "rec.csv", "--column", "accel z [g]", "--baseline", "poly2",
         "--event", "0:0.011", "-o", "v.csv");
-    expect(c, 0, "");
+    cr_expect(c, 0, "");
     assert_non_null(strstr(c->out, "column 'Accel Z [g]' (time 'Time (s)'): 3201 samples"));
     static double x[4000], y[4000];
     char header[400];
@@ -804,40 +686,39 @@ static void test_cli_import(void **state)
         assert_close(y[i], imp_exact(x[i]), IMP_TOL);
 
     RUN(c, "input", "import", "rec.csv", "--column", "accel", "-o", "v.csv");
-    expect(c, 2, "rec.csv:1: error: no column 'accel' (the columns are 'Time (s)', "
-                 "'Accel Z [g]')\n");
+    cr_expect(c, 2, "rec.csv:1: error: no column 'accel' (the columns are 'Time (s)', "
+                    "'Accel Z [g]')\n");
     RUN(c, "input", "import", "rec.csv", "--column", "time (s)", "-o", "v.csv");
-    expect(c, 2, "rec.csv: error: input import: 'Time (s)' is the time column (the first, "
-                 "unless --time names another)\n");
+    cr_expect(c, 2, "rec.csv: error: input import: 'Time (s)' is the time column (the first, "
+                    "unless --time names another)\n");
     RUN(c, "input", "import", "rec.csv", "--column", "accel z [g]", "--baseline", "poly9", "-o",
         "v.csv");
-    expect(c, 2, "simple: error: input import: unknown --baseline 'poly9' (none, mean, linear, "
-                 "poly2, poly3)\n");
+    cr_expect(c, 2, "simple: error: input import: unknown --baseline 'poly9' (none, mean, linear, "
+                    "poly2, poly3)\n");
     RUN(c, "input", "import", "rec.csv", "--column", "accel z [g]", "--event", "5", "-o",
         "v.csv");
-    expect(c, 2, "simple: error: input import: --event needs T0:T1 with T0 <= T1, not '5'\n");
+    cr_expect(c, 2, "simple: error: input import: --event needs T0:T1 with T0 <= T1, not '5'\n");
     RUN(c, "input", "import", "rec.csv", "--column", "accel z [g]", "--duration", "1", "-o",
         "v.csv");
-    expect(c, 2, "simple: error: input import: --duration does not apply to import (it is an "
-                 "option of every generated kind)\n");
+    cr_expect(c, 2, "simple: error: input import: --duration does not apply to import (it is an "
+                    "option of every generated kind)\n");
 
-    cli_path(c, "back.csv", path, sizeof path);
+    path = cr_path(c, "back.csv", 0);
     f = fopen(path, "w");
     assert_non_null(f);
     fprintf(f, "t,a\n0,1\n0.1,2\n0.1,3\n");
     fclose(f);
     RUN(c, "input", "import", "back.csv", "--column", "a", "-o", "v.csv");
-    expect(c, 2, "back.csv: error: input import: column 't', data row 3: the time 0.1 does not "
-                 "follow 0.1 (times must increase)\n");
+    cr_expect(c, 2, "back.csv: error: input import: column 't', data row 3: the time 0.1 does not "
+                    "follow 0.1 (times must increase)\n");
     expect_files(c, "back.csv rec.csv v.csv");
 }
 
 /* A record read back by `simple run --gf`: the model's aux follows the record at TIME. */
 static void test_cli_run_gf(void **state)
 {
-    cli *c = *state;
-    char path[400];
-    cli_path(c, "probe.xmile", path, sizeof path);
+    cr_run *c = *state;
+    const char *path = cr_path(c, "probe.xmile", 0);
     FILE *f = fopen(path, "w");
     assert_non_null(f);
     fputs("<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
@@ -853,9 +734,9 @@ static void test_cli_run_gf(void **state)
           f);
     fclose(f);
     RUN(c, "input", "halfsine", "--peak", "50", "--width", "0.011", "-o", "hs.csv");
-    expect(c, 0, "");
+    cr_expect(c, 0, "");
     RUN(c, "run", "probe.xmile", "--gf", "input vz=hs.csv", "--vars", "probe", "-o", "out.csv");
-    expect(c, 0, "");
+    cr_expect(c, 0, "");
     static double x[1000], y[1000];
     char header[400];
     int n = read_two(c, "out.csv", x, y, 1000, header, sizeof header);
@@ -880,10 +761,10 @@ int main(void)
         cmocka_unit_test(test_dsf),
         cmocka_unit_test(test_import_baselines),
         cmocka_unit_test(test_import_at_rest),
-        cmocka_unit_test_setup_teardown(test_cli_generate, cli_setup, cli_teardown),
-        cmocka_unit_test_setup_teardown(test_cli_errors, cli_setup, cli_teardown),
-        cmocka_unit_test_setup_teardown(test_cli_import, cli_setup, cli_teardown),
-        cmocka_unit_test_setup_teardown(test_cli_run_gf, cli_setup, cli_teardown),
+        cmocka_unit_test_setup_teardown(test_cli_generate, cli_setup, cr_teardown),
+        cmocka_unit_test_setup_teardown(test_cli_errors, cli_setup, cr_teardown),
+        cmocka_unit_test_setup_teardown(test_cli_import, cli_setup, cr_teardown),
+        cmocka_unit_test_setup_teardown(test_cli_run_gf, cli_setup, cr_teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

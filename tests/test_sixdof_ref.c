@@ -53,16 +53,6 @@ static void four_mounts(sx_params *p, double a, double b, double h)
     }
 }
 
-static void corners(sx_params *p, double lx, double ly, double zlo, double zhi)
-{
-    p->npoints = 8;
-    for (int j = 0; j < 8; j++) {
-        p->point_position[j][0] = (j & 1 ? 0.5 : -0.5) * lx;
-        p->point_position[j][1] = (j & 2 ? 0.5 : -0.5) * ly;
-        p->point_position[j][2] = j & 4 ? zhi : zlo;
-    }
-}
-
 typedef struct {
     double V[3], w[3];
 } step_in;
@@ -204,7 +194,7 @@ static void sdof_params(sx_params *p)
     sx_curve_linear(&p->ld[0][SX_ROLL], SD_KS, 5);
     sx_curve_linear(&p->ld[0][SX_SHEAR], 1.3 * SD_KS, 5);
     sx_curve_linear(&p->ld[0][SX_CT], SD_K, 5);
-    corners(p, 20, 30, -20, 20);
+    sx_box_corners(p, 20, 30, -20, 20);
 }
 
 typedef struct {
@@ -440,7 +430,7 @@ static void test_symmetric_below(void **state)
     sx_curve_linear(&p.ld[0][SX_ROLL], kx, 5);
     sx_curve_linear(&p.ld[0][SX_SHEAR], ky, 5);
     sx_curve_linear(&p.ld[0][SX_CT], kz, 5);
-    corners(&p, 20, 30, -30, 30);
+    sx_box_corners(&p, 20, 30, -30, 30);
     step_in in = {{25, 0, 0}, {0, 0, 0}};
     p.v_fn = step_v;
     p.w_fn = step_w;
@@ -524,7 +514,7 @@ static void general_params(sx_params *p, int nonlinear, int damped)
             p->dN[t][k] = 0.3;
         }
     p->scale[1][SX_SHEAR] = 1.2;
-    corners(p, 24, 34, -28, 32);
+    sx_box_corners(p, 24, 34, -28, 32);
 }
 
 /* eigenvalues of the Jacobian: the positive imaginary parts, ascending */

@@ -15,18 +15,12 @@
  */
 #include "testutil.h"
 
-#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
+#include "clirun.h"
 #include "simple.h"
-
-#ifndef SIMPLE_BINARY
-#define SIMPLE_BINARY "simple"
-#endif
 
 #define PI 3.14159265358979323846
 #define G_IN 386.08858267716535 /* in/s^2 per g, 9.80665 / 0.0254, computed independently */
@@ -504,107 +498,18 @@ static void test_bad_arguments(void **state)
 
 /* ---- the command line ---- */
 
-typedef struct {
-    char dir[256]; /* a mkdtemp folder */
-    int status;    /* exit status of the last run */
-    char *out;     /* its stdout (malloc'd) */
-    char *err;     /* its stderr */
-} cli_run;
+/* Runs `simple srs ARGS` in the scratch folder c->dir. */
+#define CLI(c, ...) CR_DO((c), cr_binary(), "srs", __VA_ARGS__)
 
-static char *slurp(const char *path)
+static void write_file(cr_run *c, const char *name, const char *text)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *buf = malloc((size_t)n + 1);
-    if (buf) {
-        size_t k = fread(buf, 1, (size_t)n, f);
-        buf[k] = '\0';
-    }
-    fclose(f);
-    return buf;
+    cr_put(cr_path(c, name, 0), text);
 }
 
-static const char *binary(void)
+static int exists(cr_run *c, const char *name)
 {
-    const char *b = getenv("SIMPLE_BINARY");
-    return b && *b ? b : SIMPLE_BINARY;
-}
-
-/* Runs `simple srs ARGS` in c->dir (args NULL-terminated). */
-static void run_cli(cli_run *c, const char *const *args)
-{
-    const char *argv[40];
-    int n = 0;
-    argv[n++] = binary();
-    argv[n++] = "srs";
-    for (int i = 0; args[i] && n < 39; i++)
-        argv[n++] = args[i];
-    argv[n] = NULL;
-    char op[300], ep[300];
-    snprintf(op, sizeof op, "%s/.stdout", c->dir);
-    snprintf(ep, sizeof ep, "%s/.stderr", c->dir);
-    fflush(stdout);
-    fflush(stderr);
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        int fo = open(op, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        int fe = open(ep, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        if (fo < 0 || fe < 0 || chdir(c->dir) != 0)
-            _exit(127);
-        dup2(fo, 1);
-        dup2(fe, 2);
-        execv(argv[0], (char *const *)argv);
-        _exit(127);
-    }
-    int st;
-    assert_int_equal(waitpid(pid, &st, 0), pid);
-    c->status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    free(c->out);
-    free(c->err);
-    c->out = slurp(op);
-    c->err = slurp(ep);
-    assert_non_null(c->out);
-    assert_non_null(c->err);
-    unlink(op);
-    unlink(ep);
-}
-
-#define CLI(c, ...)                                                                          \
-    do {                                                                                     \
-        const char *args_[] = {__VA_ARGS__, NULL};                                           \
-        run_cli((c), args_);                                                                 \
-    } while (0)
-
-static void expect(const cli_run *c, int status, const char *err)
-{
-    if (c->status != status || (err && strcmp(c->err, err) != 0)) {
-        print_error("exit status %d (expected %d)\n---- stderr\n%s---- expected\n%s----\n",
-                    c->status, status, c->err, err ? err : "(any)\n");
-        fail();
-    }
-}
-
-static void write_file(const cli_run *c, const char *name, const char *text)
-{
-    char p[400];
-    snprintf(p, sizeof p, "%s/%s", c->dir, name);
-    FILE *f = fopen(p, "w");
-    assert_non_null(f);
-    fputs(text, f);
-    assert_int_equal(fclose(f), 0);
-}
-
-static int exists(const cli_run *c, const char *name)
-{
-    char p[400];
     struct stat st;
-    snprintf(p, sizeof p, "%s/%s", c->dir, name);
-    return stat(p, &st) == 0;
+    return stat(cr_path(c, name, 0), &st) == 0;
 }
 
 /* A CSV result: header cells and rows of numbers. */
@@ -615,11 +520,9 @@ typedef struct {
     int nrows;
 } table;
 
-static table *read_table(const cli_run *c, const char *name)
+static table *read_table(cr_run *c, const char *name)
 {
-    char p[400];
-    snprintf(p, sizeof p, "%s/%s", c->dir, name);
-    char *text = slurp(p);
+    char *text = cr_slurp(cr_path(c, name, 0));
     assert_non_null(text);
     table *t = calloc(1, sizeof *t);
     assert_non_null(t);
@@ -657,37 +560,16 @@ static void table_free(table *t)
 
 static int cli_setup(void **state)
 {
-    cli_run *c = calloc(1, sizeof *c);
+    cr_run *c = cr_new("srs");
     if (!c)
         return -1;
-    const char *tmp = getenv("TMPDIR");
-    snprintf(c->dir, sizeof c->dir, "%s/simple-srs-XXXXXX", tmp && *tmp ? tmp : "/tmp");
-    if (!mkdtemp(c->dir))
-        return -1;
+    c->cwd = c->dir; /* the file names the tests pass are relative to it */
     *state = c;
     return 0;
 }
 
-static int cli_teardown(void **state)
-{
-    cli_run *c = *state;
-    static const char *const files[] = {"hs.csv", "hs-srs.csv", "out.csv", "out.tsv", "nan.csv",
-                                        "one.csv", "nu.csv", "nu-srs.csv", "back.csv",
-                                        "u.csv", "x.csv"};
-    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
-        char p[400];
-        snprintf(p, sizeof p, "%s/%s", c->dir, files[i]);
-        unlink(p);
-    }
-    rmdir(c->dir);
-    free(c->out);
-    free(c->err);
-    free(c);
-    return 0;
-}
-
 /* A 10 ms, 100 g half-sine at 10 kHz, with 20 ms of zeros around it. */
-static void write_half_sine(const cli_run *c, const char *name)
+static void write_half_sine(cr_run *c, const char *name)
 {
     size_t cap = 1 << 16, len = 0;
     char *buf = malloc(cap);
@@ -705,11 +587,11 @@ static void write_half_sine(const cli_run *c, const char *name)
 
 static void test_cli_half_sine(void **state)
 {
-    cli_run *c = *state;
+    cr_run *c = *state;
     write_half_sine(c, "hs.csv");
     CLI(c, "hs.csv", "--column", "accel", "--type", "accel,reldisp,pvss", "--damping", "0,0.05",
         "--fmin", "1", "--fmax", "2048", "--per-octave", "6");
-    expect(c, 0, NULL);
+    cr_expect(c, 0, NULL);
     assert_non_null(strstr(c->out, "hs-srs.csv"));
     /* 2048 Hz has 4.9 samples per cycle: upsampled, and said. */
     assert_non_null(strstr(c->err, "hs.csv: note: 4.88 samples per cycle at 2048 Hz: "
@@ -756,7 +638,7 @@ static void test_cli_half_sine(void **state)
     /* in/s^2: accel in the input's units, reldisp in inches without conversion; TSV out. */
     CLI(c, "hs.csv", "--column", "accel", "--units", "in/s2", "--type", "reldisp",
         "--fmin", "1", "--fmax", "1", "-o", "out.csv");
-    expect(c, 0, NULL);
+    cr_expect(c, 0, NULL);
     t = read_table(c, "out.csv");
     assert_int_equal(t->ncols, 6);
     assert_int_equal(t->nrows, 1);
@@ -773,16 +655,14 @@ static void test_cli_half_sine(void **state)
 
 static void test_cli_defaults(void **state)
 {
-    cli_run *c = *state;
+    cr_run *c = *state;
     write_half_sine(c, "hs.csv");
     /* Defaults: accel, zeta 0.05, 1 Hz to fs / 10 = 1000 Hz at 12 per octave (1000 is not on
      * the grid: the last is 2^(119/12)); 10 samples per cycle there: upsampled. */
     CLI(c, "hs.csv", "--column", "ACCEL", "-o", "out.tsv");
-    expect(c, 0, NULL);
+    cr_expect(c, 0, NULL);
     assert_non_null(strstr(c->err, "note: 10.3 samples per cycle at 966.527 Hz"));
-    char p[400];
-    snprintf(p, sizeof p, "%s/out.tsv", c->dir);
-    char *text = slurp(p);
+    char *text = cr_slurp(cr_path(c, "out.tsv", 0));
     assert_non_null(text);
     assert_true(strncmp(text,
                         "frequency [Hz]\taccel maximax [g] z=0.05\taccel positive [g] z=0.05\t"
@@ -800,19 +680,19 @@ static void test_cli_defaults(void **state)
 
 static void test_cli_nonuniform(void **state)
 {
-    cli_run *c = *state;
+    cr_run *c = *state;
     /* Straight lines between these points; resampled to 1 ms it is the uniform record. */
     write_file(c, "nu.csv", "t,a\n0,0\n0.002,4\n0.003,3\n0.006,-3\n0.008,1\n0.009,0.5\n0.010,0\n");
     write_file(c, "u.csv", "t,a\n0,0\n0.001,2\n0.002,4\n0.003,3\n0.004,1\n0.005,-1\n0.006,-3\n"
                            "0.007,-1\n0.008,1\n0.009,0.5\n0.010,0\n");
     CLI(c, "nu.csv", "--column", "a", "--fmin", "20", "--fmax", "100", "--type", "all");
-    expect(c, 0, NULL);
+    cr_expect(c, 0, NULL);
     assert_non_null(strstr(c->err, "nu.csv: note: the time step is not uniform (from 0.001 to "
                                    "0.003 s, relative spread 1.2): resampled linearly to the "
                                    "smallest interval, 0.001 s, 11 samples\n"));
     CLI(c, "u.csv", "--column", "a", "--fmin", "20", "--fmax", "100", "--type", "all", "-o",
         "back.csv");
-    expect(c, 0, NULL);
+    cr_expect(c, 0, NULL);
     assert_null(strstr(c->err, "not uniform"));
     table *a = read_table(c, "nu-srs.csv"), *b = read_table(c, "back.csv");
     assert_int_equal(a->nrows, b->nrows);
@@ -824,64 +704,64 @@ static void test_cli_nonuniform(void **state)
     /* A stated interval. */
     CLI(c, "u.csv", "--column", "a", "--dt", "0.0005", "--fmin", "20", "--fmax", "100", "-o",
         "x.csv");
-    expect(c, 0, NULL);
+    cr_expect(c, 0, NULL);
     assert_non_null(strstr(c->err, "u.csv: note: resampled linearly from an interval of 0.001 s "
                                    "to 0.0005 s (--dt): 21 samples\n"));
 }
 
 static void test_cli_errors(void **state)
 {
-    cli_run *c = *state;
+    cr_run *c = *state;
     write_half_sine(c, "hs.csv");
     CLI(c, "hs.csv", "--column", "accl");
-    expect(c, 2, "hs.csv:1: error: no column 'accl' (the columns are 'time', 'accel', "
-                 "'other')\n");
+    cr_expect(c, 2, "hs.csv:1: error: no column 'accl' (the columns are 'time', 'accel', "
+                    "'other')\n");
     CLI(c, "hs.csv", "--column", "accel", "--time", "tme");
-    expect(c, 2, "hs.csv:1: error: no column 'tme' (the columns are 'time', 'accel', "
-                 "'other')\n");
+    cr_expect(c, 2, "hs.csv:1: error: no column 'tme' (the columns are 'time', 'accel', "
+                    "'other')\n");
     write_file(c, "nan.csv", "time,a\n0,1\n0.001,2\n# a comment\n\n0.002,NaN\n0.003,0\n");
     CLI(c, "nan.csv", "--column", "a");
-    expect(c, 2, "nan.csv:6:7: error: column 'a': 'NaN' is not a finite number\n");
+    cr_expect(c, 2, "nan.csv:6:7: error: column 'a': 'NaN' is not a finite number\n");
     write_file(c, "one.csv", "time,a\n0,1\n");
     CLI(c, "one.csv", "--column", "a");
-    expect(c, 2, "one.csv: error: 1 data row: a shock response spectrum needs at least 2 "
-                 "samples\n");
+    cr_expect(c, 2, "one.csv: error: 1 data row: a shock response spectrum needs at least 2 "
+                    "samples\n");
     write_file(c, "nu.csv", "time,a\n0,1\n0.001,2\n\n# again\n0.001,3\n");
     CLI(c, "nu.csv", "--column", "a");
-    expect(c, 2, "nu.csv:6: error: column 'time': time must increase from row to row (0.001 "
-                 "after 0.001)\n");
+    cr_expect(c, 2, "nu.csv:6: error: column 'time': time must increase from row to row (0.001 "
+                    "after 0.001)\n");
     CLI(c, "hs.csv");
-    expect(c, 2, "simple: error: srs: --column NAME is required: the acceleration column\n");
+    cr_expect(c, 2, "simple: error: srs: --column NAME is required: the acceleration column\n");
     CLI(c, "--column", "a");
-    expect(c, 2, "simple: error: srs: no file given (see simple srs --help)\n");
+    cr_expect(c, 2, "simple: error: srs: no file given (see simple srs --help)\n");
     CLI(c, "hs.csv", "--column", "accel", "--bogus");
-    expect(c, 2, "simple: error: srs: unknown option '--bogus' (see simple srs --help)\n");
+    cr_expect(c, 2, "simple: error: srs: unknown option '--bogus' (see simple srs --help)\n");
     CLI(c, "hs.csv", "--column", "accel", "--damping", "0.05,1.5");
-    expect(c, 2, "simple: error: srs: --damping: '1.5' is not a fraction of critical damping, "
-                 "0 <= zeta < 1 (0.05 is 5 %)\n");
+    cr_expect(c, 2, "simple: error: srs: --damping: '1.5' is not a fraction of critical damping, "
+                    "0 <= zeta < 1 (0.05 is 5 %)\n");
     CLI(c, "hs.csv", "--column", "accel", "--type", "accel,vel");
-    expect(c, 2, "simple: error: srs: --type: unknown type 'vel' (accel, reldisp, pvss or "
-                 "all)\n");
+    cr_expect(c, 2, "simple: error: srs: --type: unknown type 'vel' (accel, reldisp, pvss or "
+                    "all)\n");
     CLI(c, "hs.csv", "--column", "accel", "--units", "m/s2");
-    expect(c, 2, "simple: error: srs: --units: 'm/s2' is not g or in/s2\n");
+    cr_expect(c, 2, "simple: error: srs: --units: 'm/s2' is not g or in/s2\n");
     CLI(c, "hs.csv", "--column", "accel", "--fmin", "100", "--fmax", "10");
-    expect(c, 2, "simple: error: srs: --fmax 10 is below --fmin 100\n");
+    cr_expect(c, 2, "simple: error: srs: --fmax 10 is below --fmin 100\n");
     CLI(c, "hs.csv", "--column", "accel", "--fmin", "5000");
-    expect(c, 2, "simple: error: srs: --fmin 5000 Hz is above the default fmax, fs / 10 = 1000 "
-                 "Hz: give --fmax\n");
+    cr_expect(c, 2, "simple: error: srs: --fmin 5000 Hz is above the default fmax, fs / 10 = 1000 "
+                    "Hz: give --fmax\n");
     CLI(c, "hs.csv", "--column", "accel", "--per-octave", "2.5");
-    expect(c, 2, "simple: error: srs: --per-octave needs a whole number from 1 to 1000, not "
-                 "'2.5'\n");
+    cr_expect(c, 2, "simple: error: srs: --per-octave needs a whole number from 1 to 1000, not "
+                    "'2.5'\n");
     CLI(c, "hs.csv", "--column", "time");
-    expect(c, 2, "hs.csv: error: column 'time' is the time column (the first): name the time "
-                 "with --time\n");
+    cr_expect(c, 2, "hs.csv: error: column 'time' is the time column (the first): name the time "
+                    "with --time\n");
     CLI(c, "missing.csv", "--column", "a");
-    expect(c, 2, "missing.csv: error: cannot open file: No such file or directory\n");
+    cr_expect(c, 2, "missing.csv: error: cannot open file: No such file or directory\n");
     /* No result file after any of these. */
     assert_false(exists(c, "hs-srs.csv"));
     assert_false(exists(c, "nan-srs.csv"));
     CLI(c, "--help");
-    expect(c, 0, "");
+    cr_expect(c, 0, "");
     assert_true(strncmp(c->out, "usage: simple srs FILE --column NAME", 36) == 0);
 }
 
@@ -898,10 +778,10 @@ int main(void)
         cmocka_unit_test(test_frequencies),
         cmocka_unit_test(test_resample),
         cmocka_unit_test(test_bad_arguments),
-        cmocka_unit_test_setup_teardown(test_cli_half_sine, cli_setup, cli_teardown),
-        cmocka_unit_test_setup_teardown(test_cli_defaults, cli_setup, cli_teardown),
-        cmocka_unit_test_setup_teardown(test_cli_nonuniform, cli_setup, cli_teardown),
-        cmocka_unit_test_setup_teardown(test_cli_errors, cli_setup, cli_teardown),
+        cmocka_unit_test_setup_teardown(test_cli_half_sine, cli_setup, cr_teardown),
+        cmocka_unit_test_setup_teardown(test_cli_defaults, cli_setup, cr_teardown),
+        cmocka_unit_test_setup_teardown(test_cli_nonuniform, cli_setup, cr_teardown),
+        cmocka_unit_test_setup_teardown(test_cli_errors, cli_setup, cr_teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

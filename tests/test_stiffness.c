@@ -12,15 +12,8 @@
 
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "simple.h"
-
-#ifndef SIMPLE_BINARY
-#define SIMPLE_BINARY "simple"
-#endif
 
 static const double two_pi = 2 * 3.14159265358979323846;
 
@@ -154,60 +147,24 @@ static void test_natural_frequency(void **state)
 
 /* ---- the command ---- */
 
-typedef cr_run cli_run;
-
 static int setup(void **state)
 {
     *state = cr_new("stiffness");
     return *state ? 0 : -1;
 }
 
-static int teardown(void **state) { return cr_free(*state); }
-
-/* dir/name, in a static buffer per slot. */
-static const char *in_dir(const cli_run *r, const char *name, int slot)
-{
-    static char paths[4][512];
-    snprintf(paths[slot], sizeof paths[slot], "%s/%s", r->dir, name);
-    return paths[slot];
-}
-
-static void write_file(const char *path, const char *text)
-{
-    assert_int_equal(cr_write(path, text), 0);
-}
-
-/* Runs `simple stiffness ARGS...` (NULL-terminated), capturing both streams. */
-static void run(cli_run *r, const char *const *args)
-{
-    assert_int_equal(cr_exec(r, SIMPLE_BINARY, "stiffness", args), 0);
-}
-
-#define RUN(r, ...)                                                                          \
-    do {                                                                                     \
-        const char *args_[] = {__VA_ARGS__, NULL};                                           \
-        run((r), args_);                                                                     \
-    } while (0)
-
-static void assert_status(const cli_run *r, int status, const char *err)
-{
-    if (r->status != status || (err && strcmp(r->err, err) != 0)) {
-        print_error("exit status %d (expected %d)\n---- stderr\n%s---- expected\n%s"
-                    "---- stdout\n%s----\n",
-                    r->status, status, r->err, err ? err : "(any)\n", r->out);
-        fail();
-    }
-}
+/* Runs `simple stiffness ARGS...`, capturing both streams. */
+#define RUN(r, ...) CR_DO((r), SIMPLE_BINARY, "stiffness", __VA_ARGS__)
 
 /* Four mounts of a linear 500 lbf/in curve under 386.0886 lbf: every row of the table has
  * K = 500 and fn = sqrt(2000)/(2 pi), the given dN included (beyond the curve: marked). */
 static void test_cli_table(void **state)
 {
-    cli_run *r = *state;
-    const char *curve = in_dir(r, "curve.csv", 0), *out = in_dir(r, "k.csv", 1);
-    write_file(curve, "deflection,force\n-0.5,-250\n0,0\n0.25,125\n1,500\n");
+    cr_run *r = *state;
+    const char *curve = cr_path(r, "curve.csv", 0), *out = cr_path(r, "k.csv", 1);
+    cr_put(curve, "deflection,force\n-0.5,-250\n0,0\n0.25,125\n1,500\n");
     RUN(r, curve, "--weight", "386.0886", "--mounts", "4", "--deflection", "0.33,2", "-o", out);
-    assert_status(r, 0, NULL);
+    cr_expect(r, 0, NULL);
     assert_non_null(strstr(r->out, "N = 4 mounts, W = 386.0886 lbf"));
     assert_non_null(strstr(r->err, "note: 1 deflection (marked *) reaches beyond the curve's "
                                     "points (-0.5 to 1 in)"));
@@ -234,12 +191,12 @@ static void test_cli_table(void **state)
 /* A curve given from compression to tension, with named columns and a comment line. */
 static void test_cli_columns(void **state)
 {
-    cli_run *r = *state;
-    const char *curve = in_dir(r, "c.csv", 0);
-    write_file(curve, "# from a test report\nload (lbf),x (in)\n2000,1\n100,0.1\n0,0\n"
-                      "-100,-0.1\n");
+    cr_run *r = *state;
+    const char *curve = cr_path(r, "c.csv", 0);
+    cr_put(curve, "# from a test report\nload (lbf),x (in)\n2000,1\n100,0.1\n0,0\n"
+                  "-100,-0.1\n");
     RUN(r, curve, "--columns", "x (in),load (lbf)", "--deflection", "0.55");
-    assert_status(r, 0, "");
+    cr_expect(r, 0, "");
     /* 0.55 lies between (0.1, 100) and (1, 2000): F = 100 + 0.45/0.9 * 1900 = 1050,
      * energy = 0.1*100/2 + 0.45*(100 + 1050)/2 = 263.75, K = 2*263.75/0.3025. */
     char want[80];
@@ -249,67 +206,67 @@ static void test_cli_columns(void **state)
 
 static void test_cli_errors(void **state)
 {
-    cli_run *r = *state;
-    const char *curve = in_dir(r, "bad.csv", 0);
+    cr_run *r = *state;
+    const char *curve = cr_path(r, "bad.csv", 0);
     char want[800];
     /* Line numbers count the comment and the blank line. */
-    write_file(curve, "d,f\n# tension side\n-0.2,-100\n0,0\n\n0.3,150\n0.25,140\n");
+    cr_put(curve, "d,f\n# tension side\n-0.2,-100\n0,0\n\n0.3,150\n0.25,140\n");
     RUN(r, curve);
     snprintf(want, sizeof want,
              "%s:7: error: deflection 0.25 after 0.3 (line 6): the deflections must increase "
              "from point to point\n",
              curve);
-    assert_status(r, 2, want);
+    cr_expect(r, 2, want);
 
-    write_file(curve, "d,f\n0.1,50\n");
+    cr_put(curve, "d,f\n0.1,50\n");
     RUN(r, curve);
     snprintf(want, sizeof want,
              "%s:2: error: a load-deflection curve needs at least 2 points; the file has 1\n",
              curve);
-    assert_status(r, 2, want);
+    cr_expect(r, 2, want);
 
-    write_file(curve, "d,f\n0,0\n1,500\n");
+    cr_put(curve, "d,f\n0,0\n1,500\n");
     RUN(r, curve, "--weight", "0");
-    assert_status(r, 2, "simple: error: stiffness: --weight must be a weight in lbf greater "
-                        "than 0, not '0'\n");
+    cr_expect(r, 2, "simple: error: stiffness: --weight must be a weight in lbf greater "
+                    "than 0, not '0'\n");
     RUN(r, curve, "--weight", "-386");
-    assert_status(r, 2, "simple: error: stiffness: --weight must be a weight in lbf greater "
-                        "than 0, not '-386'\n");
+    cr_expect(r, 2, "simple: error: stiffness: --weight must be a weight in lbf greater "
+                    "than 0, not '-386'\n");
     RUN(r, curve, "--mounts", "2.5");
-    assert_status(r, 2, "simple: error: stiffness: --mounts must be a whole number of mounts, "
-                        "1 or more, not '2.5'\n");
+    cr_expect(r, 2, "simple: error: stiffness: --mounts must be a whole number of mounts, "
+                    "1 or more, not '2.5'\n");
     RUN(r, curve, "--deflection", "0.2,0");
-    assert_status(r, 2, "simple: error: stiffness: --deflection 0: Eq. 11 divides by dN^2; "
-                        "give dN != 0\n");
+    cr_expect(r, 2, "simple: error: stiffness: --deflection 0: Eq. 11 divides by dN^2; "
+                    "give dN != 0\n");
     RUN(r, curve, "--stroke", "1");
-    assert_status(r, 2, "simple: error: stiffness: unknown option '--stroke' (see simple "
-                        "stiffness --help)\n");
+    cr_expect(r, 2, "simple: error: stiffness: unknown option '--stroke' (see simple "
+                    "stiffness --help)\n");
     RUN(r, "--weight", "100");
-    assert_status(r, 2, "simple: error: stiffness: no curve given (see simple stiffness "
-                        "--help)\n");
+    cr_expect(r, 2, "simple: error: stiffness: no curve given (see simple stiffness "
+                    "--help)\n");
     /* Tension forces written positive: no natural frequency at a negative dN. */
-    write_file(curve, "d,f\n-1,500\n0,0\n1,500\n");
+    cr_put(curve, "d,f\n-1,500\n0,0\n1,500\n");
     RUN(r, curve, "--weight", "100", "--deflection", "-0.5");
     snprintf(want, sizeof want,
              "%s: error: at dN = -0.5 in the curve's strain energy is negative (K = -500 "
              "lbf/in), so there is no natural frequency: forces must have the sign of their "
              "deflections (tension negative)\n",
              curve);
-    assert_status(r, 2, want);
+    cr_expect(r, 2, want);
 
     RUN(r, "--help");
-    assert_status(r, 0, "");
+    cr_expect(r, 0, "");
     assert_non_null(strstr(r->out, "usage: simple stiffness CURVE.csv"));
 }
 
 /* A curve that starts at 0.2 in: the force at 0 is extrapolated, every row says so. */
 static void test_cli_extrapolated_origin(void **state)
 {
-    cli_run *r = *state;
-    const char *curve = in_dir(r, "off.csv", 0);
-    write_file(curve, "d,f\n0.2,100\n0.5,250\n");
+    cr_run *r = *state;
+    const char *curve = cr_path(r, "off.csv", 0);
+    cr_put(curve, "d,f\n0.2,100\n0.5,250\n");
     RUN(r, curve);
-    assert_status(r, 0, NULL);
+    cr_expect(r, 0, NULL);
     assert_non_null(strstr(r->err, "note: the curve does not reach deflection 0: its force "
                                     "there, 0 lbf, is extrapolated from its first two points"));
     assert_non_null(strstr(r->out, "           0.5            250            500  *\n"));
@@ -324,10 +281,10 @@ int main(void)
         cmocka_unit_test(test_cubic),
         cmocka_unit_test(test_preload),
         cmocka_unit_test(test_natural_frequency),
-        cmocka_unit_test_setup_teardown(test_cli_table, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_cli_columns, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_cli_errors, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_cli_extrapolated_origin, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_cli_table, setup, cr_teardown),
+        cmocka_unit_test_setup_teardown(test_cli_columns, setup, cr_teardown),
+        cmocka_unit_test_setup_teardown(test_cli_errors, setup, cr_teardown),
+        cmocka_unit_test_setup_teardown(test_cli_extrapolated_origin, setup, cr_teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -44,6 +44,7 @@
 
 #include "simple.h"
 #include "sixdof_ref.h"
+#include "testmodel.h"
 
 #ifndef SIMPLE_SOURCE_DIR
 #define SIMPLE_SOURCE_DIR "."
@@ -357,24 +358,9 @@ static sd_model *load_cfg(const cfg *c)
 {
     size_t len;
     char *text = template_with_curves(c->ld, &len);
-    sd_diags *d = sd_diags_new();
-    sd_model *m = NULL;
-    if (sd_model_load_buffer(text, len, TEMPLATE_PATH, d, &m) != SD_OK)
-        fail_diags(d, "loading the template with the test's curves");
-    sd_diags_free(d);
+    sd_model *m = tm_load_buffer(text, len, TEMPLATE_PATH);
     free(text);
     set_step_inputs(m, c->V, c->w, c->tau);
-    return m;
-}
-
-/* The template file itself, as shipped. */
-static sd_model *load_shipped(void)
-{
-    sd_diags *d = sd_diags_new();
-    sd_model *m = NULL;
-    if (sd_model_load(TEMPLATE_PATH, d, &m) != SD_OK)
-        fail_diags(d, "loading the template");
-    sd_diags_free(d);
     return m;
 }
 
@@ -611,7 +597,7 @@ static double peak_in(double *const *ser, int nser, int n, double h, double lo, 
 static void test_rest_no_drift(void **state)
 {
     (void)state;
-    sd_model *m = load_shipped();
+    sd_model *m = tm_load(TEMPLATE_PATH);
     double x[2] = {0, 2}, z[2] = {0, 0};
     replace_gf(m, "input vz", x, z, 2);
     replace_gf(m, "input vy", x, z, 2);
@@ -1310,7 +1296,7 @@ static void integ_err(const integ_out *o, const integ_out *ref, double *ep, doub
 static void test_integrators(void **state)
 {
     (void)state;
-    sd_model *m = load_shipped();
+    sd_model *m = tm_load(TEMPLATE_PATH);
     const double dt = 1e-4, stop = 0.5;
     static integ_out ref, o, o2;
     integ_run(m, SD_RK4, dt / 4, stop, &ref);
@@ -1656,7 +1642,7 @@ static void test_paper_one_plane(void **state)
 static void test_replace_ld_curve_element(void **state)
 {
     (void)state;
-    sd_model *m = load_shipped();
+    sd_model *m = tm_load(TEMPLATE_PATH);
     const double x[2] = {-10, 10}, y[2] = {-10000, 10000};
     sd_diags *d = sd_diags_new();
     int rc = sd_model_replace_gf(m, "LD curve[base, ct]", x, y, 2, d);

@@ -12,11 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "rows.h"
 #include "simple.h"
-
-#ifndef SIMPLE_SOURCE_DIR
-#define SIMPLE_SOURCE_DIR "."
-#endif
+#include "testmodel.h"
 
 #define PREDATOR_PREY SIMPLE_SOURCE_DIR "/models/examples/predator_prey.xmile"
 #define BAD_NAMES SIMPLE_SOURCE_DIR "/tests/data/models/bad_names.xmile"
@@ -32,40 +30,7 @@ enum {
 
 /* ---- results: every saved row, kept whole for a bitwise comparison ---- */
 
-typedef struct {
-    double *v;    /* rows * (1 + ncols): time, then the values */
-    size_t n;     /* doubles used */
-    size_t cap;   /* doubles allocated */
-    int overflow; /* could not grow */
-} result;
-
-static int keep_row(void *user, double time, const double *values, int nvalues)
-{
-    result *r = user;
-    size_t need = r->n + 1 + (size_t)nvalues;
-    if (need > r->cap) {
-        size_t cap = r->cap ? r->cap : 4096;
-        while (cap < need)
-            cap *= 2;
-        double *v = realloc(r->v, cap * sizeof(double));
-        if (!v) {
-            r->overflow = 1;
-            return 1;
-        }
-        r->v = v;
-        r->cap = cap;
-    }
-    r->v[r->n++] = time;
-    memcpy(r->v + r->n, values, (size_t)nvalues * sizeof(double));
-    r->n += (size_t)nvalues;
-    return 0;
-}
-
-static int same(const result *a, const result *b)
-{
-    return a->n == b->n && !a->overflow && !b->overflow &&
-           memcmp(a->v, b->v, a->n * sizeof(double)) == 0;
-}
+typedef tr_flat result; /* tests/rows.c keeps the rows, without cmocka */
 
 /* One run of m with constant `name` set to value (no set when name is NULL) into r.
  * Returns the run's status, or SD_EMODEL when the set or the simulation failed. Safe to call
@@ -80,7 +45,7 @@ static int run_once(const sd_model *m, const char *name, double value, result *r
     r->n = 0;
     r->overflow = 0;
     if (rc == SD_OK)
-        rc = sd_sim_run(s, keep_row, r, d);
+        rc = sd_sim_run(s, tr_keep_flat, r, d);
     sd_sim_free(s);
     sd_diags_free(d);
     return rc;
@@ -116,30 +81,6 @@ static char *chain_text(void)
     return buf;
 }
 
-static sd_model *load_buffer(const char *text)
-{
-    sd_diags *d = sd_diags_new();
-    sd_model *m = NULL;
-    int rc = sd_model_load_buffer(text, strlen(text), "chain.xmile", d, &m);
-    if (rc != SD_OK)
-        sd_diags_print(d, stderr);
-    assert_int_equal(rc, SD_OK);
-    sd_diags_free(d);
-    return m;
-}
-
-static sd_model *load_file(const char *path)
-{
-    sd_diags *d = sd_diags_new();
-    sd_model *m = NULL;
-    int rc = sd_model_load(path, d, &m);
-    if (rc != SD_OK)
-        sd_diags_print(d, stderr);
-    assert_int_equal(rc, SD_OK);
-    sd_diags_free(d);
-    return m;
-}
-
 /* ---- many simulations of one model ---- */
 
 typedef struct {
@@ -168,7 +109,7 @@ static void *sim_worker(void *arg)
         int set = (j->first + k) % NSETTINGS; /* threads run different settings at once */
         int rc = run_once(j->m, j->name, j->values[set], &r);
         j->runs++;
-        if (rc != SD_OK || !same(&r, &j->reference[set]))
+        if (rc != SD_OK || !tr_same_flat(&r, &j->reference[set]))
             j->failures++;
     }
     free(r.v);
@@ -183,12 +124,12 @@ static void check_concurrent_sims(const sd_model *m, const char *name, const dou
         assert_int_equal(run_once(m, name, values[i], &ref[i]), SD_OK);
         assert_true(ref[i].n > 0);
         if (i > 0) /* the settings must matter, or the comparison proves little */
-            assert_false(same(&ref[i], &ref[0]));
+            assert_false(tr_same_flat(&ref[i], &ref[0]));
     }
     /* serial repeat: a run is a pure function of the model and the settings */
     result again = {0};
     assert_int_equal(run_once(m, name, values[3], &again), SD_OK);
-    assert_true(same(&again, &ref[3]));
+    assert_true(tr_same_flat(&again, &ref[3]));
     free(again.v);
 
     pthread_t tid[NTHREADS];
@@ -215,7 +156,7 @@ static void test_predator_prey_threads(void **state)
 {
     (void)state;
     static const double births[NSETTINGS] = {1, 0.9, 0.8, 1.1, 1.2, 0.75, 1.05, 0.95};
-    sd_model *m = load_file(PREDATOR_PREY);
+    sd_model *m = tm_load(PREDATOR_PREY);
     check_concurrent_sims(m, "Hare Birth Rate", births);
     sd_model_free(m);
 }
@@ -225,7 +166,7 @@ static void test_chain_threads(void **state)
     (void)state;
     static const double rates[NSETTINGS] = {0.3, 0.1, 0.2, 0.25, 0.35, 0.4, 0.15, 0.05};
     char *text = chain_text();
-    sd_model *m = load_buffer(text);
+    sd_model *m = tm_load_buffer(text, strlen(text), "chain.xmile");
     free(text);
     assert_int_equal(sd_model_var_count(m), 2 + CHAIN + CHAIN - 1);
     check_concurrent_sims(m, "k", rates);
@@ -290,7 +231,8 @@ static void *load_worker(void *arg)
             if (m)
                 run_once(m, NULL, 0, &r);
         } else if (j->reference) {
-            if (rc != SD_OK || run_once(m, NULL, 0, &r) != SD_OK || !same(&r, j->reference))
+            if (rc != SD_OK || run_once(m, NULL, 0, &r) != SD_OK ||
+                !tr_same_flat(&r, j->reference))
                 j->failures++;
         } else {
             char *msgs = all_messages(d);
@@ -327,7 +269,7 @@ static void test_concurrent_loads(void **state)
         assert_int_equal(pthread_join(tid[t], NULL), 0);
 
     /* serial references, then the same work again in threads, now with the comparison */
-    sd_model *m = load_file(PREDATOR_PREY);
+    sd_model *m = tm_load(PREDATOR_PREY);
     assert_int_equal(run_once(m, NULL, 0, &ref), SD_OK);
     sd_model_free(m);
     sd_diags *d = sd_diags_new();

@@ -13,14 +13,8 @@
 #include <ctype.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "simple.h"
-
-#ifndef SIMPLE_BINARY
-#define SIMPLE_BINARY "simple"
-#endif
 
 static const double pi = 3.14159265358979323846;
 static const double sd_fn = 10, sd_zeta = 0.05; /* the oscillator */
@@ -215,50 +209,14 @@ static void test_resample(void **state)
 
 /* ---- the command ---- */
 
-typedef cr_run cli_run;
-
 static int setup(void **state)
 {
     *state = cr_new("transmit");
     return *state ? 0 : -1;
 }
 
-static int teardown(void **state) { return cr_free(*state); }
-
-/* dir/name, in a static buffer per slot. */
-static const char *in_dir(const cli_run *r, const char *name, int slot)
-{
-    static char paths[4][512];
-    snprintf(paths[slot], sizeof paths[slot], "%s/%s", r->dir, name);
-    return paths[slot];
-}
-
-static void write_file(const char *path, const char *text)
-{
-    assert_int_equal(cr_write(path, text), 0);
-}
-
-/* Runs `simple transmissibility ARGS...` (NULL-terminated), capturing both streams. */
-static void run(cli_run *r, const char *const *args)
-{
-    assert_int_equal(cr_exec(r, SIMPLE_BINARY, "transmissibility", args), 0);
-}
-
-#define RUN(r, ...)                                                                          \
-    do {                                                                                     \
-        const char *args_[] = {__VA_ARGS__, NULL};                                           \
-        run((r), args_);                                                                     \
-    } while (0)
-
-static void assert_status(const cli_run *r, int status, const char *err)
-{
-    if (r->status != status || (err && strcmp(r->err, err) != 0)) {
-        print_error("exit status %d (expected %d)\n---- stderr\n%s---- expected\n%s"
-                    "---- stdout\n%s----\n",
-                    r->status, status, r->err, err ? err : "(any)\n", r->out);
-        fail();
-    }
-}
+/* Runs `simple transmissibility ARGS...`, capturing both streams. */
+#define RUN(r, ...) CR_DO((r), SIMPLE_BINARY, "transmissibility", __VA_ARGS__)
 
 /* 1 when text holds "nan" or "inf" in any case. */
 static int has_nonfinite(const char *text)
@@ -278,11 +236,11 @@ static int has_nonfinite(const char *text)
 /* The SDOF record as a CSV: the peak listed on the screen, df stated, the table clean. */
 static void test_cli_sdof(void **state)
 {
-    cli_run *r = *state;
+    cr_run *r = *state;
     enum { N = 24000 };
     static double y[N], x[N];
     sdof_record(N, y, x);
-    const char *rec = in_dir(r, "sdof.csv", 0), *out = in_dir(r, "t.csv", 1);
+    const char *rec = cr_path(r, "sdof.csv", 0), *out = cr_path(r, "t.csv", 1);
     FILE *f = fopen(rec, "w");
     assert_non_null(f);
     fprintf(f, "time,base,cabinet\n");
@@ -291,7 +249,7 @@ static void test_cli_sdof(void **state)
     assert_int_equal(fclose(f), 0);
 
     RUN(r, rec, "--input", "base", "--output", "Cabinet", "-o", out);
-    assert_status(r, 0, NULL);
+    cr_expect(r, 0, NULL);
     assert_non_null(strstr(r->err, "sdof.csv: note: 7985 frequencies up to 500 Hz where |base| "
                                     "is below 1e-06 of its peak are left out: no ratio there\n"));
     assert_non_null(strstr(r->out, "24000 samples, dt = 0.001 s, window none; transformed as "
@@ -330,7 +288,7 @@ static void test_cli_sdof(void **state)
     free(text);
 
     RUN(r, rec, "--input", "base", "--output", "cabinet", "--fmax", "20", "--peaks", "2");
-    assert_status(r, 0, ""); /* every frequency up to 20 Hz has input energy: no note */
+    cr_expect(r, 0, ""); /* every frequency up to 20 Hz has input energy: no note */
     assert_non_null(strstr(r->out, "at 481 frequencies from 0 to 20 Hz\n"));
     assert_non_null(strstr(r->out, "peak 1: "));
     assert_null(strstr(r->out, "peak 2:")); /* one local maximum below 20 Hz */
@@ -338,42 +296,42 @@ static void test_cli_sdof(void **state)
 
 static void test_cli_errors(void **state)
 {
-    cli_run *r = *state;
-    const char *rec = in_dir(r, "r.csv", 0);
+    cr_run *r = *state;
+    const char *rec = cr_path(r, "r.csv", 0);
     char want[800];
-    write_file(rec, "time,in,out\n0,0,0\n0.001,1,2\n0.002,0,1\n# pause\n0.002,0,0\n"
-                    "0.004,0,0\n");
+    cr_put(rec, "time,in,out\n0,0,0\n0.001,1,2\n0.002,0,1\n# pause\n0.002,0,0\n"
+                "0.004,0,0\n");
     RUN(r, rec, "--input", "in", "--output", "out");
     snprintf(want, sizeof want,
              "%s:6: error: column 'time': time 0.002 after 0.002: time must increase from row "
              "to row\n",
              rec);
-    assert_status(r, 2, want);
+    cr_expect(r, 2, want);
 
     RUN(r, rec, "--input", "in", "--output", "cab");
     snprintf(want, sizeof want,
              "%s:1: error: no column 'cab' (the columns are 'time', 'in', 'out')\n", rec);
-    assert_status(r, 2, want);
+    cr_expect(r, 2, want);
     RUN(r, rec, "--input", "in");
-    assert_status(r, 2, "simple: error: transmissibility: --output COL is required\n");
+    cr_expect(r, 2, "simple: error: transmissibility: --output COL is required\n");
     RUN(r, rec, "--input", "in", "--output", "out", "--window", "hamming");
-    assert_status(r, 2, "simple: error: transmissibility: unknown window 'hamming' (none, "
-                        "hann)\n");
+    cr_expect(r, 2, "simple: error: transmissibility: unknown window 'hamming' (none, "
+                    "hann)\n");
     RUN(r, rec, "--input", "in", "--output", "out", "--fmax", "-5");
-    assert_status(r, 2, "simple: error: transmissibility: --fmax needs a frequency in Hz above "
-                        "0, not '-5'\n");
+    cr_expect(r, 2, "simple: error: transmissibility: --fmax needs a frequency in Hz above "
+                    "0, not '-5'\n");
 
-    write_file(rec, "time,in,out\n0,0,0\n0.001,1,2\n0.002,0,1\n");
+    cr_put(rec, "time,in,out\n0,0,0\n0.001,1,2\n0.002,0,1\n");
     RUN(r, rec, "--input", "in", "--output", "out");
     snprintf(want, sizeof want, "%s: error: a record needs at least 4 samples; the file has 3\n",
              rec);
-    assert_status(r, 2, want);
+    cr_expect(r, 2, want);
 
     /* A missing sample: resampled at the median step (7 samples, padded to 8), said so. */
-    write_file(rec, "time,in,out\n0,0,0\n0.001,1,2\n0.002,0,1\n0.004,0,0\n0.005,0,0\n"
-                    "0.006,0,0\n");
+    cr_put(rec, "time,in,out\n0,0,0\n0.001,1,2\n0.002,0,1\n0.004,0,0\n0.005,0,0\n"
+                "0.006,0,0\n");
     RUN(r, rec, "--input", "in", "--output", "out");
-    assert_status(r, 0, NULL);
+    cr_expect(r, 0, NULL);
     assert_non_null(strstr(r->err, "note: the time steps are not uniform: input and output "
                                     "resampled linearly at dt = 0.001 s (the median step), 7 "
                                     "samples\n"));
@@ -381,7 +339,7 @@ static void test_cli_errors(void **state)
     assert_false(has_nonfinite(r->out));
 
     RUN(r, "--help");
-    assert_status(r, 0, "");
+    cr_expect(r, 0, "");
     assert_non_null(strstr(r->out, "usage: simple transmissibility FILE"));
 }
 
@@ -395,8 +353,8 @@ int main(void)
         cmocka_unit_test(test_hann),
         cmocka_unit_test(test_sampling),
         cmocka_unit_test(test_resample),
-        cmocka_unit_test_setup_teardown(test_cli_sdof, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_cli_errors, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_cli_sdof, setup, cr_teardown),
+        cmocka_unit_test_setup_teardown(test_cli_errors, setup, cr_teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

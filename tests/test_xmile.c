@@ -10,23 +10,19 @@
 #include <unistd.h>
 
 #include "diag.h"
+#include "testmodel.h"
 #include "xmile.h"
-
-#ifndef SIMPLE_CONFORMANCE_DIR
-#define SIMPLE_CONFORMANCE_DIR "/work/shared/conformance"
-#endif
 
 #define NS "http://docs.oasis-open.org/xmile/ns/XMILE/v1.0"
 #define HEAD "<xmile xmlns=\"" NS "\" version=\"1.0\">\n"
 
 /* One read: its arena, diagnostics and result. */
 typedef struct {
-    ar_arena a;    /* owns the xm_file */
-    sd_diags *d;   /* what the reader said */
-    xm_file *f;    /* NULL unless rc == SD_OK */
-    int rc;        /* the reader's status */
-    FILE *err;     /* stderr while reading, to prove libxml2 printed nothing */
-    int saved_err; /* the real stderr */
+    ar_arena a;     /* owns the xm_file */
+    sd_diags *d;    /* what the reader said */
+    xm_file *f;     /* NULL unless rc == SD_OK */
+    int rc;         /* the reader's status */
+    tm_capture cap; /* stderr while reading, to prove libxml2 printed nothing */
 } rd;
 
 
@@ -40,26 +36,6 @@ static const char *nth_error(const sd_diags *d, int k)
             return m;
     }
     return "(no such error)";
-}
-
-static void capture_begin(rd *t)
-{
-    fflush(stderr);
-    t->err = tmpfile();
-    assert_non_null(t->err);
-    t->saved_err = dup(2);
-    dup2(fileno(t->err), 2);
-}
-
-static long capture_end(rd *t)
-{
-    fflush(stderr);
-    dup2(t->saved_err, 2);
-    close(t->saved_err);
-    fseek(t->err, 0, SEEK_END);
-    long n = ftell(t->err);
-    fclose(t->err);
-    return n;
 }
 
 static void rd_init(rd *t)
@@ -78,31 +54,25 @@ static void rd_done(rd *t)
 static int read_text(rd *t, const char *text)
 {
     rd_init(t);
-    capture_begin(t);
+    tm_capture_begin(&t->cap);
     t->rc = xm_read_buffer(text, strlen(text), "t.xmile", &t->a, t->d, &t->f);
-    assert_int_equal(capture_end(t), 0);
+    assert_int_equal(tm_capture_end(&t->cap, NULL), 0);
     return t->rc;
-}
-
-static const char *suite_dir(void)
-{
-    const char *e = getenv("SIMPLE_CONFORMANCE_DIR");
-    return e && *e ? e : SIMPLE_CONFORMANCE_DIR;
 }
 
 /* Reads suite file rel; 0 (after a skip message) when the suite is absent. */
 static int read_suite(rd *t, const char *rel)
 {
     char path[1024];
-    snprintf(path, sizeof path, "%s/%s", suite_dir(), rel);
+    snprintf(path, sizeof path, "%s/%s", tm_suite_dir(), rel);
     if (access(path, R_OK) != 0) {
         print_message("skipped: %s not found (set SIMPLE_CONFORMANCE_DIR)\n", path);
         return 0;
     }
     rd_init(t);
-    capture_begin(t);
+    tm_capture_begin(&t->cap);
     t->rc = xm_read_file(path, &t->a, t->d, &t->f);
-    assert_int_equal(capture_end(t), 0);
+    assert_int_equal(tm_capture_end(&t->cap, NULL), 0);
     if (t->rc != SD_OK || sd_diags_errors(t->d))
         sd_diags_print(t->d, stdout);
     assert_int_equal(t->rc, SD_OK);
@@ -460,7 +430,7 @@ static void test_suite_all(void **state)
 {
     (void)state;
     char path[1024];
-    snprintf(path, sizeof path, "%s/XMILE-INDEX.tsv", suite_dir());
+    snprintf(path, sizeof path, "%s/XMILE-INDEX.tsv", tm_suite_dir());
     FILE *idx = fopen(path, "r");
     if (!idx) {
         print_message("skipped: %s not found (set SIMPLE_CONFORMANCE_DIR)\n", path);
@@ -824,9 +794,9 @@ static void test_malformed(void **state)
     rd_done(&t);
 
     rd_init(&t);
-    capture_begin(&t);
+    tm_capture_begin(&t.cap);
     t.rc = xm_read_buffer("<xmile>\0</xmile>", 16, "t.xmile", &t.a, t.d, &t.f);
-    assert_int_equal(capture_end(&t), 0);
+    assert_int_equal(tm_capture_end(&t.cap, NULL), 0);
     assert_int_equal(t.rc, SD_EMODEL);
     assert_string_equal(nth_error(t.d, 0),
                         "t.xmile:1:8: error: NUL byte in the file (XMILE files must be UTF-8)");
@@ -892,9 +862,9 @@ static void test_big_lines(void **state)
 
     rd t;
     rd_init(&t);
-    capture_begin(&t);
+    tm_capture_begin(&t.cap);
     t.rc = xm_read_file(path, &t.a, t.d, &t.f);
-    assert_int_equal(capture_end(&t), 0);
+    assert_int_equal(tm_capture_end(&t.cap, NULL), 0);
     unlink(path);
     assert_int_equal(t.rc, SD_OK);
     const xm_model *m = &t.f->models[0];
@@ -913,9 +883,9 @@ static void test_big_lines(void **state)
     char *p = strstr(buf, "</variables></model>");
     memcpy(p, "</variablez>", 12);
     rd_init(&t);
-    capture_begin(&t);
+    tm_capture_begin(&t.cap);
     t.rc = xm_read_buffer(buf, len, "big.xmile", &t.a, t.d, &t.f);
-    assert_int_equal(capture_end(&t), 0);
+    assert_int_equal(tm_capture_end(&t.cap, NULL), 0);
     assert_int_equal(t.rc, SD_EMODEL);
     char want[128];
     snprintf(want, sizeof want,

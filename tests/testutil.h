@@ -1,6 +1,6 @@
-/* testutil.h: what every cmocka test here needs beside cmocka itself.
- * cmocka's own float assert works in single precision, so doubles are compared with
- * assert_close(actual, expected, tol): |actual - expected| <= tol, with both printed. */
+/* testutil.h: what every cmocka test here needs beside cmocka itself: the folders the build
+ * names, and assert_close(actual, expected, tol): |actual - expected| <= tol, with both
+ * printed, for doubles (cmocka's own float assert works in single precision). */
 #ifndef SIMPLE_TESTUTIL_H
 #define SIMPLE_TESTUTIL_H
 
@@ -12,6 +12,15 @@
 #include <stdio.h>
 
 #include <cmocka.h>
+
+/* The build (CMakeLists.txt) defines these for every test executable; the defaults let a file
+ * compile on its own. SIMPLE_CONFORMANCE_DIR has its default in testmodel.h. */
+#ifndef SIMPLE_SOURCE_DIR
+#define SIMPLE_SOURCE_DIR "."
+#endif
+#ifndef SIMPLE_BINARY
+#define SIMPLE_BINARY "simple"
+#endif
 
 #define assert_close(actual, expected, tol)                                                  \
     do {                                                                                     \

@@ -81,17 +81,6 @@ static void bh_mount(sx_params *p, int i, int type, double x, double y, double z
     p->mount_angle[i][2] = az;
 }
 
-/* the 8 corners of the cabinet as output points */
-static void corners_of_box(sx_params *p, double lx, double ly, double zlo, double zhi)
-{
-    p->npoints = 8;
-    for (int j = 0; j < 8; j++) {
-        p->point_position[j][0] = (j & 1 ? 0.5 : -0.5) * lx;
-        p->point_position[j][1] = (j & 2 ? 0.5 : -0.5) * ly;
-        p->point_position[j][2] = j & 4 ? zhi : zlo;
-    }
-}
-
 static void bh_case(sx_params *p, int all22, sx_series vs[3], const double *ts, const double *vy,
                     const double *vz, int ns)
 {
@@ -144,7 +133,7 @@ static void bh_case(sx_params *p, int all22, sx_series vs[3], const double *ts, 
     vs[2] = (sx_series){ns, ts, vz};
     for (int k = 0; k < 3; k++)
         p->v_series[k] = vs[k];
-    corners_of_box(p, lx, ly, -zg, lz - zg);
+    sx_box_corners(p, lx, ly, -zg, lz - zg); /* the cabinet's corners */
 }
 
 static int bh_cmp(const void *a, const void *b)
