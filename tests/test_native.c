@@ -11,7 +11,8 @@
  *   nan           tests/data/native/nan/: the run fails at the same time with the same text
  *   rerun         one simulation run again, and again after sd_sim_set
  *   cache         one .c and one .so per specialisation, reuse without a compiler, the
- *                 fallbacks (compiler failing or missing, SIMPLE_NATIVE, AUTO on a short run)
+ *                 fallbacks (compiler failing or missing, SIMPLE_NATIVE, AUTO on a short run,
+ *                 AUTO taking from the cache what it would not compile)
  *   stale         a cached .c that does not match its .so: never used, compiled again
  * Compiled code goes to $SIMPLE_CACHE_DIR (ctest: <build>/native-cache). Compiling is the
  * slow part of a first run, so each test first has every specialisation it needs compiled by
@@ -826,6 +827,29 @@ static void test_cache(void **state)
     nv_expect_fallback(m, "teacup, AUTO", &vm, &nt, "too short", 0);
     nv_out_free(&nt);
     assert_files(dir, 1, 1, 0);
+
+    /* AUTO on a run long enough to look at the cache but too short to pay for compiling (the
+     * template for 0.2 s): the interpreter, silently, nothing compiled; once the code is in the
+     * cache, AUTO takes it */
+    sd_model *t = tm_load(NV_TEMPLATE);
+    nv_cfg brief = {0.2, -1, 0, NULL, 0};
+    nv_out tvm;
+    nv_run(t, &brief, SD_NATIVE_OFF, &tvm);
+    dir = nv_new_cache(fx);
+    nv_run(t, &brief, SD_NATIVE_AUTO, &nt);
+    nv_expect_fallback(t, "template 0.2 s, AUTO, empty cache", &tvm, &nt,
+                       "compiling would take longer", 0);
+    nv_out_free(&nt);
+    assert_files(dir, 0, 0, 0);
+    nv_run(t, &brief, SD_NATIVE_ON, &nt);
+    nv_expect_native(t, "template 0.2 s, ON", &tvm, &nt);
+    nv_out_free(&nt);
+    assert_files(dir, 1, 1, 0);
+    nv_run(t, &brief, SD_NATIVE_AUTO, &nt);
+    nv_expect_native(t, "template 0.2 s, AUTO, from the cache", &tvm, &nt);
+    nv_out_free(&nt);
+    nv_out_free(&tvm);
+    sd_model_free(t);
 
     nv_out_free(&vm);
     nv_out_free(&vm_set);

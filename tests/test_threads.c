@@ -2,7 +2,9 @@
  * simulations can run it at once, and that reading and compiling keep no shared state.
  *
  * Every result computed in a thread is compared bitwise with the same run done serially in
- * the main thread first. Threads never call cmocka (it is not thread-safe): they count their
+ * the main thread first. The chain runs in threads once more as native code (engine/native.h)
+ * against the interpreter's serial results, the threads compiling into one fresh cache folder
+ * at once. Threads never call cmocka (it is not thread-safe): they count their
  * mismatches and the main thread asserts on the counts. Run under valgrind --tool=helgrind by
  * hand to look for races the comparison cannot see.
  */
@@ -35,10 +37,13 @@ typedef tr_flat result; /* tests/rows.c keeps the rows, without cmocka */
 /* One run of m with constant `name` set to value (no set when name is NULL) into r.
  * Returns the run's status, or SD_EMODEL when the set or the simulation failed. Safe to call
  * from any thread: everything it touches is its own, except the shared model. */
-static int run_once(const sd_model *m, const char *name, double value, result *r)
+static int run_mode(const sd_model *m, const char *name, double value, int native, result *r)
 {
     sd_diags *d = sd_diags_new();
-    sd_sim *s = d ? sd_sim_new(m, NULL, d) : NULL;
+    sd_sim_options o;
+    sd_sim_options_default(&o);
+    o.native = native;
+    sd_sim *s = d ? sd_sim_new(m, &o, d) : NULL;
     int rc = s ? SD_OK : SD_EMODEL;
     if (rc == SD_OK && name)
         rc = sd_sim_set(s, name, value, d);
@@ -46,9 +51,17 @@ static int run_once(const sd_model *m, const char *name, double value, result *r
     r->overflow = 0;
     if (rc == SD_OK)
         rc = sd_sim_run(s, tr_keep_flat, r, d);
+    if (rc == SD_OK && native == SD_NATIVE_ON && !sd_sim_native_used(s, NULL))
+        rc = SD_ERUN; /* a silent fallback would prove nothing */
     sd_sim_free(s);
     sd_diags_free(d);
     return rc;
+}
+
+/* run_mode with the engine's default (AUTO: the interpreter, for runs this short) */
+static int run_once(const sd_model *m, const char *name, double value, result *r)
+{
+    return run_mode(m, name, value, SD_NATIVE_AUTO, r);
 }
 
 /* ---- the models ---- */
@@ -90,6 +103,7 @@ typedef struct {
     const result *reference;  /* NSETTINGS serial results */
     int first;                /* this thread's first setting */
     int nruns;                /* runs to do */
+    int native;               /* sd_native of the threads' runs */
     int runs, failures;       /* out: runs done, runs that differ or fail */
 } sim_job;
 
@@ -107,7 +121,7 @@ static void *sim_worker(void *arg)
     result r = {0};
     for (int k = 0; k < j->nruns; k++) {
         int set = (j->first + k) % NSETTINGS; /* threads run different settings at once */
-        int rc = run_once(j->m, j->name, j->values[set], &r);
+        int rc = run_mode(j->m, j->name, j->values[set], j->native, &r);
         j->runs++;
         if (rc != SD_OK || !tr_same_flat(&r, &j->reference[set]))
             j->failures++;
@@ -116,8 +130,10 @@ static void *sim_worker(void *arg)
     return NULL;
 }
 
-/* Serial references first, then NTHREADS threads running every setting concurrently. */
-static void check_concurrent_sims(const sd_model *m, const char *name, const double *values)
+/* Serial references first (interpreted), then NTHREADS threads running every setting
+ * concurrently, interpreted or as native code (native: an sd_native). */
+static void check_concurrent_sims(const sd_model *m, const char *name, const double *values,
+                                  int native)
 {
     result ref[NSETTINGS] = {{0}};
     for (int i = 0; i < NSETTINGS; i++) {
@@ -137,7 +153,7 @@ static void check_concurrent_sims(const sd_model *m, const char *name, const dou
     int nruns = rounds();
     for (int t = 0; t < NTHREADS; t++) {
         jobs[t] = (sim_job){.m = m, .name = name, .values = values, .reference = ref,
-                            .first = t % NSETTINGS, .nruns = nruns};
+                            .first = t % NSETTINGS, .nruns = nruns, .native = native};
         assert_int_equal(pthread_create(&tid[t], NULL, sim_worker, &jobs[t]), 0);
     }
     for (int t = 0; t < NTHREADS; t++) {
@@ -157,7 +173,7 @@ static void test_predator_prey_threads(void **state)
     (void)state;
     static const double births[NSETTINGS] = {1, 0.9, 0.8, 1.1, 1.2, 0.75, 1.05, 0.95};
     sd_model *m = tm_load(PREDATOR_PREY);
-    check_concurrent_sims(m, "Hare Birth Rate", births);
+    check_concurrent_sims(m, "Hare Birth Rate", births, SD_NATIVE_AUTO);
     sd_model_free(m);
 }
 
@@ -169,7 +185,23 @@ static void test_chain_threads(void **state)
     sd_model *m = tm_load_buffer(text, strlen(text), "chain.xmile");
     free(text);
     assert_int_equal(sd_model_var_count(m), 2 + CHAIN + CHAIN - 1);
-    check_concurrent_sims(m, "k", rates);
+    check_concurrent_sims(m, "k", rates, SD_NATIVE_AUTO);
+
+    /* as native code, eight threads compiling the eight settings into one empty cache */
+    char cache[] = "/tmp/simple-threads-XXXXXX";
+    assert_non_null(mkdtemp(cache));
+    const char *old = getenv("SIMPLE_CACHE_DIR");
+    char *saved = old ? strdup(old) : NULL;
+    assert_int_equal(setenv("SIMPLE_CACHE_DIR", cache, 1), 0);
+    check_concurrent_sims(m, "k", rates, SD_NATIVE_ON);
+    if (saved)
+        setenv("SIMPLE_CACHE_DIR", saved, 1);
+    else
+        unsetenv("SIMPLE_CACHE_DIR");
+    free(saved);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", cache);
+    assert_int_equal(system(cmd), 0);
 
     /* the chain conserves its content: sum of the stocks = 100 * gain at every row */
     result r = {0};
