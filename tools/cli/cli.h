@@ -31,6 +31,9 @@ char *cli_strf(const char *fmt, ...)
     ;
 /* 1 when arg is -h or --help. */
 int cli_is_help(const char *arg);
+/* The number that is the whole of s (blanks after it allowed), finite; 0 on success, -1 for
+ * anything else ("", "12abc", "inf", "1e999"). Every option's number is read with it. */
+int cli_number(const char *s, double *out);
 
 /* A table file written to a temporary name and renamed when complete (csvout.c). */
 typedef struct cli_table cli_table;

@@ -135,22 +135,6 @@ typedef struct {
     sd_import_options io; /* --baseline, --event, --dt */
 } in_args;
 
-/* A whole-string finite number; 0 on success. */
-static int in_number(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double x = strtod(s, &end);
-    if (end == s || errno == ERANGE || !isfinite(x))
-        return -1;
-    while (isspace((unsigned char)*end))
-        end++;
-    if (*end)
-        return -1;
-    *out = x;
-    return 0;
-}
-
 /* A length in units of plain_unit inches (1: inches, 12: feet): a plain number is in that
  * unit, a number followed by "in" or "ft" in the one it names. */
 static int in_length(const char *s, double plain_unit, double *out)
@@ -285,7 +269,7 @@ static int in_parse(int argc, char **argv, in_args *a, sd_diags *d)
             slot = (double *)((char *)&a->p + in_options[o].field);
         switch (in_options[o].type) {
         case IN_NUMBER:
-            if (in_number(val, &x) != 0) {
+            if (cli_number(val, &x) != 0) {
                 sd_diags_add(d, NULL, 0, 0, "input %s: %s needs a number, not '%s'", k, arg, val);
                 bad++;
             } else if (a->bit == IMPORT) {
@@ -362,7 +346,7 @@ static int in_parse(int argc, char **argv, in_args *a, sd_diags *d)
                 double t0, t1;
                 if (colon)
                     *colon = '\0';
-                if (!colon || in_number(buf, &t0) != 0 || in_number(colon + 1, &t1) != 0 ||
+                if (!colon || cli_number(buf, &t0) != 0 || cli_number(colon + 1, &t1) != 0 ||
                     !(t0 <= t1)) {
                     sd_diags_add(d, NULL, 0, 0,
                                  "input import: --event needs T0:T1 with T0 <= T1, not '%s'", val);

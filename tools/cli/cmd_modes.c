@@ -49,20 +49,6 @@ typedef struct {
     sd_modes_options opt; /* --eps, --zero-tol */
 } modes_args;
 
-/* A whole-string finite number; 0 on success. */
-static int mc_number(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double x = strtod(s, &end);
-    while (*end == ' ')
-        end++;
-    if (end == s || *end || errno == ERANGE || !isfinite(x))
-        return -1;
-    *out = x;
-    return 0;
-}
-
 static int mc_parse(int argc, char **argv, modes_args *a, sd_diags *d)
 {
     sd_modes_options_default(&a->opt);
@@ -96,12 +82,12 @@ static int mc_parse(int argc, char **argv, modes_args *a, sd_diags *d)
         else if (strcmp(arg, "--set") == 0)
             a->sets[a->nsets++] = val;
         else if (strcmp(arg, "--eps") == 0) {
-            if (mc_number(val, &a->opt.eps) != 0 || !(a->opt.eps > 0 && a->opt.eps < 1)) {
+            if (cli_number(val, &a->opt.eps) != 0 || !(a->opt.eps > 0 && a->opt.eps < 1)) {
                 sd_diags_add(d, NULL, 0, 0,
                              "modes: --eps needs a relative step between 0 and 1, not '%s'", val);
                 return -1;
             }
-        } else if (mc_number(val, &a->opt.zero_tol) != 0 ||
+        } else if (cli_number(val, &a->opt.zero_tol) != 0 ||
                    !(a->opt.zero_tol > 0 && a->opt.zero_tol < 1)) {
             sd_diags_add(d, NULL, 0, 0,
                          "modes: --zero-tol needs a relative tolerance between 0 and 1, not '%s'",
@@ -140,7 +126,7 @@ static int mc_sets(sd_sim *s, const modes_args *a, sd_diags *d)
         }
         memcpy(name, arg, (size_t)(eq - arg));
         name[eq - arg] = '\0';
-        if (mc_number(eq + 1, &v) != 0) {
+        if (cli_number(eq + 1, &v) != 0) {
             sd_diags_add(d, NULL, 0, 0, "modes: --set %s: '%s' is not a number", name, eq + 1);
             return -1;
         }

@@ -67,17 +67,6 @@ typedef struct {
     double flo, fhi;       /* --frequency, NAN none */
 } mt_args;
 
-static int mt_number(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double x = strtod(s, &end);
-    if (end == s || *end || errno == ERANGE || !isfinite(x))
-        return -1;
-    *out = x;
-    return 0;
-}
-
 static int mt_parse(int argc, char **argv, mt_args *a, sd_diags *d)
 {
     a->kind = -1;
@@ -123,7 +112,7 @@ static int mt_parse(int argc, char **argv, mt_args *a, sd_diags *d)
                 return -1;
             }
         } else if (o == 1 || o == 2) {
-            if (mt_number(val, &x) != 0 || !(x > 0)) {
+            if (cli_number(val, &x) != 0 || !(x > 0)) {
                 sd_diags_add(d, NULL, 0, 0, "mounts: %s needs a load in lbf > 0, not '%s'", arg,
                              val);
                 return -1;
@@ -133,7 +122,7 @@ static int mt_parse(int argc, char **argv, mt_args *a, sd_diags *d)
             else
                 a->weight = x;
         } else if (o == 3) {
-            if (mt_number(val, &x) != 0 || x < 1 || x > 1000 || x != floor(x)) {
+            if (cli_number(val, &x) != 0 || x < 1 || x > 1000 || x != floor(x)) {
                 sd_diags_add(d, NULL, 0, 0, "mounts: --count needs a whole number of mounts, not "
                                             "'%s'", val);
                 return -1;
@@ -144,7 +133,7 @@ static int mt_parse(int argc, char **argv, mt_args *a, sd_diags *d)
             char *dash = strchr(val + 1, '-'), lo[64];
             size_t n = dash ? (size_t)(dash - val) : 0;
             if (!dash || n >= sizeof lo || (memcpy(lo, val, n), lo[n] = '\0', 0) ||
-                mt_number(lo, &a->flo) != 0 || mt_number(dash + 1, &a->fhi) != 0 ||
+                cli_number(lo, &a->flo) != 0 || cli_number(dash + 1, &a->fhi) != 0 ||
                 !(a->flo >= 0 && a->fhi >= a->flo)) {
                 sd_diags_add(d, NULL, 0, 0,
                              "mounts: --frequency needs a band LO-HI in Hz (e.g. 6.3-6.7), not "
@@ -394,7 +383,7 @@ static int mt_pair(const char *val, char sep, double *a, double *b)
         return -1;
     memcpy(first, val, n);
     first[n] = '\0';
-    return mt_number(first, a) == 0 && mt_number(p + 1, b) == 0 ? 0 : -1;
+    return cli_number(first, a) == 0 && cli_number(p + 1, b) == 0 ? 0 : -1;
 }
 
 static void mt_fmt(char *buf, size_t size, double x)
@@ -462,20 +451,20 @@ static int mt_import(int argc, char **argv)
             bad = mt_pair(val, '-', &lmin, &lmax) != 0 || !(lmin > 0 && lmax >= lmin);
             break;
         case 4:
-            bad = mt_number(val, &height) != 0 || !(height > 0);
+            bad = cli_number(val, &height) != 0 || !(height > 0);
             break;
         case 5:
             bad = mt_pair(val, ',', &sc, &st) != 0 || !(sc > 0 && st > 0);
             break;
         case 6:
-            bad = mt_number(val, &x) != 0 || !(x >= 0 && x < 1);
+            bad = cli_number(val, &x) != 0 || !(x >= 0 && x < 1);
             damp[0] = damp[1] = damp[2] = x;
             break;
         case 7: case 8: case 9:
-            bad = mt_number(val, &damp[o - 7]) != 0 || !(damp[o - 7] >= 0 && damp[o - 7] < 1);
+            bad = cli_number(val, &damp[o - 7]) != 0 || !(damp[o - 7] >= 0 && damp[o - 7] < 1);
             break;
         case 10: case 11: case 12:
-            bad = mt_number(val, &dn[o - 10]) != 0 || !(dn[o - 10] > 0);
+            bad = cli_number(val, &dn[o - 10]) != 0 || !(dn[o - 10] > 0);
             break;
         default:
             out = val;

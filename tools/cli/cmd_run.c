@@ -57,22 +57,6 @@ typedef struct {
     sd_sim_options opt;  /* --start ... --seed */
 } run_args;
 
-/* A whole-string number; 0 on success. */
-static int parse_number(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double x = strtod(s, &end);
-    if (end == s || errno == ERANGE || !isfinite(x))
-        return -1;
-    while (isspace((unsigned char)*end))
-        end++;
-    if (*end)
-        return -1;
-    *out = x;
-    return 0;
-}
-
 static int parse_args(int argc, char **argv, run_args *a, sd_diags *d)
 {
     sd_sim_options_default(&a->opt);
@@ -167,7 +151,7 @@ static int parse_args(int argc, char **argv, run_args *a, sd_diags *d)
                 slot = &a->opt.rtol;
             else
                 slot = &a->opt.atol;
-            if (parse_number(val, &x) != 0) {
+            if (cli_number(val, &x) != 0) {
                 sd_diags_add(d, NULL, 0, 0, "run: %s needs a number, not '%s'", arg, val);
                 return -1;
             }
@@ -476,7 +460,7 @@ int cmd_run(int argc, char **argv)
         double v;
         if (split_assignment(a.sets[i], "--set", name, sizeof name, &text, d) != 0)
             goto done;
-        if (parse_number(text, &v) != 0) {
+        if (cli_number(text, &v) != 0) {
             sd_diags_add(d, NULL, 0, 0, "run: --set %s: '%s' is not a number", name, text);
             goto done;
         }

@@ -66,22 +66,6 @@ typedef struct {
     int jobs;                       /* --jobs */
 } srs_args;
 
-/* A whole-string number; 0 on success. */
-static int srs_number(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double x = strtod(s, &end);
-    if (end == s || errno == ERANGE || !isfinite(x))
-        return -1;
-    while (isspace((unsigned char)*end))
-        end++;
-    if (*end)
-        return -1;
-    *out = x;
-    return 0;
-}
-
 /* --type: a comma-separated list of accel, reldisp, pvss, all. */
 static int srs_parse_types(const char *s, unsigned *types, sd_diags *d)
 {
@@ -130,7 +114,7 @@ static int srs_parse_damping(const char *s, srs_args *a, sd_diags *d)
         }
         memcpy(buf, p, n);
         buf[n] = '\0';
-        if (srs_number(buf, &z) != 0 || !(z >= 0 && z < 1)) {
+        if (cli_number(buf, &z) != 0 || !(z >= 0 && z < 1)) {
             sd_diags_add(d, NULL, 0, 0,
                          "srs: --damping: '%s' is not a fraction of critical damping, "
                          "0 <= zeta < 1 (0.05 is 5 %%)",
@@ -211,14 +195,14 @@ static int srs_parse_args(int argc, char **argv, srs_args *a, sd_diags *d)
                 return -1;
         } else if (strcmp(arg, "--per-octave") == 0 || strcmp(arg, "--jobs") == 0) {
             int max = arg[2] == 'p' ? 1000 : 64;
-            if (srs_number(val, &x) != 0 || x != floor(x) || x < 1 || x > max) {
+            if (cli_number(val, &x) != 0 || x != floor(x) || x < 1 || x > max) {
                 sd_diags_add(d, NULL, 0, 0, "srs: %s needs a whole number from 1 to %d, not '%s'",
                              arg, max, val);
                 return -1;
             }
             *(arg[2] == 'p' ? &a->per_octave : &a->jobs) = (int)x;
         } else {
-            if (srs_number(val, &x) != 0 || !(x > 0)) {
+            if (cli_number(val, &x) != 0 || !(x > 0)) {
                 sd_diags_add(d, NULL, 0, 0, "srs: %s needs a positive number, not '%s'", arg,
                              val);
                 return -1;

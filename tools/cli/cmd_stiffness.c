@@ -42,20 +42,6 @@ typedef struct {
     int mounts;           /* --mounts */
 } stiff_args;
 
-/* A whole-string finite number; 0 on success. */
-static int st_number(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double x = strtod(s, &end);
-    while (*end == ' ')
-        end++;
-    if (end == s || *end || errno == ERANGE || !isfinite(x))
-        return -1;
-    *out = x;
-    return 0;
-}
-
 /* Appends the comma-separated deflections of text to a->dn. */
 static int st_deflections(const char *text, stiff_args *a, sd_diags *d)
 {
@@ -70,7 +56,7 @@ static int st_deflections(const char *text, stiff_args *a, sd_diags *d)
         while (*tok == ' ')
             tok++;
         double x;
-        if (st_number(tok, &x) != 0) {
+        if (cli_number(tok, &x) != 0) {
             sd_diags_add(d, NULL, 0, 0, "stiffness: --deflection needs numbers (in), not '%s'",
                          tok);
             rc = -1;
@@ -131,7 +117,7 @@ static int st_parse(int argc, char **argv, stiff_args *a, sd_diags *d)
             if (st_deflections(val, a, d) != 0)
                 return -1;
         } else if (strcmp(arg, "--weight") == 0) {
-            if (st_number(val, &a->weight) != 0 || !(a->weight > 0)) {
+            if (cli_number(val, &a->weight) != 0 || !(a->weight > 0)) {
                 sd_diags_add(d, NULL, 0, 0,
                              "stiffness: --weight must be a weight in lbf greater than 0, not "
                              "'%s'",
@@ -140,7 +126,7 @@ static int st_parse(int argc, char **argv, stiff_args *a, sd_diags *d)
             }
         } else {
             double x;
-            if (st_number(val, &x) != 0 || x < 1 || x > 1e6 || x != floor(x)) {
+            if (cli_number(val, &x) != 0 || x < 1 || x > 1e6 || x != floor(x)) {
                 sd_diags_add(d, NULL, 0, 0,
                              "stiffness: --mounts must be a whole number of mounts, 1 or more, "
                              "not '%s'",

@@ -47,20 +47,6 @@ typedef struct {
     sd_window window;    /* --window */
 } tr_args;
 
-/* A whole-string finite number; 0 on success. */
-static int tr_number(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double x = strtod(s, &end);
-    while (*end == ' ')
-        end++;
-    if (end == s || *end || errno == ERANGE || !isfinite(x))
-        return -1;
-    *out = x;
-    return 0;
-}
-
 static int tr_parse(int argc, char **argv, tr_args *a, sd_diags *d)
 {
     a->time = "time";
@@ -101,7 +87,7 @@ static int tr_parse(int argc, char **argv, tr_args *a, sd_diags *d)
         case 2: a->time = val; break;
         case 3: a->out = val; break;
         case 4:
-            if (tr_number(val, &a->fmax) != 0 || !(a->fmax > 0)) {
+            if (cli_number(val, &a->fmax) != 0 || !(a->fmax > 0)) {
                 sd_diags_add(d, NULL, 0, 0,
                              "transmissibility: --fmax needs a frequency in Hz above 0, not '%s'",
                              val);
@@ -109,7 +95,7 @@ static int tr_parse(int argc, char **argv, tr_args *a, sd_diags *d)
             }
             break;
         case 5:
-            if (tr_number(val, &x) != 0 || x < 1 || x > 1e6 || x != floor(x)) {
+            if (cli_number(val, &x) != 0 || x < 1 || x > 1e6 || x != floor(x)) {
                 sd_diags_add(d, NULL, 0, 0,
                              "transmissibility: --peaks needs a whole number, 1 or more, not "
                              "'%s'",

@@ -1,4 +1,7 @@
 /* common.c: what the subcommands share: loading with diagnostics, exit statuses, signals. */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -66,4 +69,19 @@ char *cli_strf(const char *fmt, ...)
         va_end(ap);
     }
     return s;
+}
+
+int cli_number(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    double x = strtod(s, &end);
+    if (end == s || errno == ERANGE || !isfinite(x))
+        return -1;
+    while (isspace((unsigned char)*end))
+        end++;
+    if (*end)
+        return -1;
+    *out = x;
+    return 0;
 }
