@@ -31,6 +31,8 @@ char *cli_strf(const char *fmt, ...)
     ;
 /* 1 when arg is -h or --help. */
 int cli_is_help(const char *arg);
+/* 1, after printing help on stdout, when some argument asks for it (-h, --help). */
+int cli_help(int argc, char **argv, const char *help);
 /* The number that is the whole of s (blanks after it allowed), finite; 0 on success, -1 for
  * anything else ("", "12abc", "inf", "1e999"). Every option's number is read with it. */
 int cli_number(const char *s, double *out);

@@ -534,11 +534,8 @@ done:
 
 int cmd_input(int argc, char **argv)
 {
-    for (int i = 1; i < argc; i++)
-        if (cli_is_help(argv[i])) {
-            fputs(input_help, stdout);
-            return CLI_OK;
-        }
+    if (cli_help(argc, argv, input_help))
+        return CLI_OK;
     sd_diags *d = sd_diags_new();
     if (!d)
         return CLI_RUN_FAILED;

@@ -278,11 +278,8 @@ static void mc_print(const char *path, const sd_model *m, const sd_modes *r, int
 
 int cmd_modes(int argc, char **argv)
 {
-    for (int i = 1; i < argc; i++)
-        if (cli_is_help(argv[i])) {
-            fputs(modes_help, stdout);
-            return CLI_OK;
-        }
+    if (cli_help(argc, argv, modes_help))
+        return CLI_OK;
     gsl_set_error_handler_off(); /* a failed eigen solve is a status, not an abort */
     sd_diags *d = sd_diags_new();
     modes_args a = {0};

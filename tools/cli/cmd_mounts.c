@@ -634,11 +634,8 @@ int cmd_mounts(int argc, char **argv)
         fputs(mounts_help, stdout);
         return CLI_OK;
     }
-    for (int i = 1; i < argc; i++)
-        if (cli_is_help(argv[i])) {
-            fputs(mounts_help, stdout);
-            return CLI_OK;
-        }
+    if (cli_help(argc, argv, mounts_help))
+        return CLI_OK;
     if (argc >= 2 && strcmp(argv[1], "apply") == 0)
         return mt_apply(argc, argv);
     if (argc >= 2 && strcmp(argv[1], "import") == 0)

@@ -396,11 +396,8 @@ static int pick_columns(const sd_model *m, const char *vars, int **pick, int *np
 
 int cmd_run(int argc, char **argv)
 {
-    for (int i = 1; i < argc; i++)
-        if (cli_is_help(argv[i])) {
-            fputs(run_help, stdout);
-            return CLI_OK;
-        }
+    if (cli_help(argc, argv, run_help))
+        return CLI_OK;
     sd_diags *d = sd_diags_new();
     run_args a = {0};
     sd_model *m = NULL;

@@ -323,11 +323,8 @@ static int srs_make_record(const srs_args *a, const cli_csv *t, int tc, int xc, 
 
 int cmd_srs(int argc, char **argv)
 {
-    for (int i = 1; i < argc; i++)
-        if (cli_is_help(argv[i])) {
-            fputs(srs_help, stdout);
-            return CLI_OK;
-        }
+    if (cli_help(argc, argv, srs_help))
+        return CLI_OK;
     sd_diags *d = sd_diags_new();
     if (!d)
         return CLI_RUN_FAILED;

@@ -185,11 +185,8 @@ static int st_columns(const cli_csv *t, const stiff_args *a, int *cd, int *cf, s
 
 int cmd_stiffness(int argc, char **argv)
 {
-    for (int i = 1; i < argc; i++)
-        if (cli_is_help(argv[i])) {
-            fputs(stiffness_help, stdout);
-            return CLI_OK;
-        }
+    if (cli_help(argc, argv, stiffness_help))
+        return CLI_OK;
     sd_diags *d = sd_diags_new();
     if (!d)
         return CLI_RUN_FAILED;

@@ -129,11 +129,8 @@ static int tr_parse(int argc, char **argv, tr_args *a, sd_diags *d)
 
 int cmd_transmissibility(int argc, char **argv)
 {
-    for (int i = 1; i < argc; i++)
-        if (cli_is_help(argv[i])) {
-            fputs(transmissibility_help, stdout);
-            return CLI_OK;
-        }
+    if (cli_help(argc, argv, transmissibility_help))
+        return CLI_OK;
     sd_diags *d = sd_diags_new();
     if (!d)
         return CLI_RUN_FAILED;

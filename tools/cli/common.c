@@ -34,6 +34,16 @@ int cli_status(int rc)
 
 int cli_is_help(const char *arg) { return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0; }
 
+int cli_help(int argc, char **argv, const char *help)
+{
+    for (int i = 1; i < argc; i++)
+        if (cli_is_help(argv[i])) {
+            fputs(help, stdout);
+            return 1;
+        }
+    return 0;
+}
+
 /* The only mutable global of the program: a signal handler can reach nothing else. */
 static volatile sig_atomic_t interrupted;
 
