@@ -28,7 +28,9 @@ static int md_finish_load(sd_model *m, int rc, xm_file *f, ar_arena *scratch, sd
     return SD_OK;
 }
 
-int sd_model_load(const char *path, sd_diags *d, sd_model **out)
+/* Reads the model from the file at path, or from the len bytes at buf (named path in its
+ * diagnostics) when buf is not NULL, and compiles it; the load's diagnostics sorted by position. */
+static int md_load(const char *path, const char *buf, size_t len, sd_diags *d, sd_model **out)
 {
     *out = NULL;
     int first = sd_diags_count(d);
@@ -39,30 +41,23 @@ int sd_model_load(const char *path, sd_diags *d, sd_model **out)
     ar_arena scratch;
     ar_init(&scratch);
     xm_file *f = NULL;
-    int rc = xm_read_file(path, &scratch, d, &f);
+    int rc = buf ? xm_read_buffer(buf, len, path, &scratch, d, &f)
+                 : xm_read_file(path, &scratch, d, &f);
     rc = md_finish_load(m, rc, f, &scratch, d, out);
     if (d)
         dg_sort_from(d, first);
     return rc;
 }
 
+int sd_model_load(const char *path, sd_diags *d, sd_model **out)
+{
+    return md_load(path, NULL, 0, d, out);
+}
+
 int sd_model_load_buffer(const char *buf, size_t len, const char *name, sd_diags *d,
                          sd_model **out)
 {
-    *out = NULL;
-    int first = sd_diags_count(d);
-    sd_model *m = calloc(1, sizeof *m);
-    if (!m)
-        return SD_ENOMEM;
-    ar_init(&m->arena);
-    ar_arena scratch;
-    ar_init(&scratch);
-    xm_file *f = NULL;
-    int rc = xm_read_buffer(buf, len, name, &scratch, d, &f);
-    rc = md_finish_load(m, rc, f, &scratch, d, out);
-    if (d)
-        dg_sort_from(d, first);
-    return rc;
+    return md_load(name, buf ? buf : "", buf ? len : 0, d, out);
 }
 
 void sd_model_free(sd_model *m)
