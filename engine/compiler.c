@@ -250,6 +250,8 @@ static void cc_collect_array(cc *c, int idx, const xm_var *x)
         q->text = el->eqn;
         q->where.file = c->file;
         q->where.line = el->eqn_pos.line;
+        q->where.wide = el->eqn_pos.wide;
+        q->where.nwide = el->eqn_pos.nwide;
         q->where.col = el->eqn_pos.col;
         q->where.var = c->vars[idx].v.name;
         if (el->gf) {
@@ -310,6 +312,8 @@ static int cc_collect_var(cc *c, const xm_file *f, const xm_var *x, cc_scope sc)
     v->eq.text = x->eqn;
     v->eq.where.file = c->file;
     v->eq.where.line = x->eqn_pos.line;
+    v->eq.where.wide = x->eqn_pos.wide;
+    v->eq.where.nwide = x->eqn_pos.nwide;
     v->eq.where.col = x->eqn_pos.col;
     v->eq.where.var = name;
     if (kind == MD_STOCK)
@@ -571,6 +575,8 @@ static void cc_parse_all(cc *c)
             v->init = v->eq;
             v->init.text = x->init_eqn;
             v->init.where.line = x->init_eqn_pos.line;
+            v->init.where.wide = x->init_eqn_pos.wide;
+            v->init.where.nwide = x->init_eqn_pos.nwide;
             v->init.where.col = x->init_eqn_pos.col;
             v->init.ast = NULL;
             cc_parse_eq(c, i, &v->init);
@@ -828,6 +834,8 @@ static ps_node *cc_expand_macro(bk_lower *L, ps_node *call, const xm_macro *mac,
     rv->eq.text = mac->eqn;
     rv->eq.where.file = c->file;
     rv->eq.where.line = mac->eqn_pos.line;
+    rv->eq.where.wide = mac->eqn_pos.wide;
+    rv->eq.where.nwide = mac->eqn_pos.nwide;
     rv->eq.where.col = mac->eqn_pos.col;
     rv->eq.where.var = mac->name;
     cc_parse_eq(c, r, &c->vars[r].eq);

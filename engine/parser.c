@@ -43,7 +43,21 @@ typedef struct {
 
 /* Moves the position (*line, *col) over text[from, to). CRLF and a lone CR are one line break
  * each. A column of 0 (unknown) stays unknown until the next line. */
-static void advance(const char *text, int from, int to, int *line, int *col)
+/* The bytes the file has after the character at text offset i beyond those the text has
+ * (src->wide). */
+static int wide_at(const ps_source *src, int i)
+{
+    int extra = 0;
+    for (int k = 0; src && k < src->nwide; k++)
+        if (src->wide[2 * k] == i)
+            extra += src->wide[2 * k + 1];
+    return extra;
+}
+
+/* Moves line and col over text[from, to), adding after each character the bytes the file has
+ * there beyond the text (an entity's, a CDATA marker's). */
+static void advance(const char *text, const ps_source *src, int from, int to, int *line,
+                    int *col)
 {
     for (int i = from; i < to && text[i]; i++) {
         if (text[i] == '\n' || (text[i] == '\r' && text[i + 1] != '\n')) {
@@ -52,6 +66,8 @@ static void advance(const char *text, int from, int to, int *line, int *col)
         } else if (text[i] != '\r' && *col > 0) {
             ++*col;
         }
+        if (*col > 0)
+            *col += wide_at(src, i);
     }
 }
 
@@ -65,7 +81,7 @@ void ps_position(const char *text, const ps_source *src, int offset, int *line, 
         return;
     }
     if (text)
-        advance(text, 0, offset, line, col);
+        advance(text, src, 0, offset, line, col);
 }
 
 static void position(ps_state *p, int offset, int *line, int *col)
@@ -75,7 +91,7 @@ static void position(ps_state *p, int offset, int *line, int *col)
     } else {
         *line = p->at_line;
         *col = p->at_col;
-        advance(p->text, p->at_off, offset, line, col);
+        advance(p->text, p->src, p->at_off, offset, line, col);
     }
     p->at_off = offset;
     p->at_line = *line;
@@ -501,7 +517,7 @@ static ps_node *expr(ps_state *p) { return subexpr(p, 0); }
 
 ps_node *ps_parse(const char *text, const ps_source *src, ar_arena *a, sd_diags *d)
 {
-    static const ps_source nowhere = {NULL, 0, 0, NULL};
+    static const ps_source nowhere = {NULL, 0, 0, NULL, NULL, 0};
     ps_state p;
     memset(&p, 0, sizeof p);
     p.text = text ? text : "";

@@ -52,6 +52,8 @@ typedef struct {
     const char *file; /* file name for messages */
     int line, col;    /* position of the equation's first character in the file */
     const char *var;  /* display name of the variable whose equation this is */
+    const int *wide;  /* xm_pos.wide: where the file has more bytes than the text */
+    int nwide;
 } ps_source;
 
 /* Parses one equation. Returns the tree, or NULL after recording every error found in d

@@ -95,7 +95,7 @@ static void warning(xm_reader *r, xm_pos p, const char *var, const char *fmt, ..
     va_end(ap);
 }
 
-static xm_pos at(int line, int col) { return (xm_pos){line, col}; }
+static xm_pos at(int line, int col) { return (xm_pos){line, col, NULL, 0}; }
 
 /* ---- memory ---- */
 
@@ -317,9 +317,10 @@ static xm_pos elem_pos(const xm_reader *r, const xmlNode *n)
 /* Where the first non-blank character of n's text is in the file, given that text as libxml2
  * decoded it: step past the start tag, then past as many raw characters as the text has
  * leading blanks (a CR LF pair is one), and past CDATA openers and comments on the way. */
-static xm_pos text_pos(const xm_reader *r, const xmlNode *n, const char *text)
+static xm_pos text_pos(const xm_reader *r, const xmlNode *n, const char *text, size_t *raw)
 {
     const xm_tag *t = tag_of(r, n);
+    *raw = (size_t)-1;
     if (!t)
         return at((int)xmlGetLineNo((xmlNode *)n), 0);
     const char *s = r->buf;
@@ -360,7 +361,88 @@ static xm_pos text_pos(const xm_reader *r, const xmlNode *n, const char *text)
             break;
         }
     }
+    *raw = p;
     return pos_after(r, t, p);
+}
+
+/* Bytes of the UTF-8 encoding of code point c. */
+static int utf8_len(unsigned long c) { return c < 0x80 ? 1 : c < 0x800 ? 2 : c < 0x10000 ? 3 : 4; }
+
+/* Where the file spells text (an element's content from its first non-blank character, at raw
+ * offset p of the file) with more bytes than the text has: pairs (offset in the text, bytes
+ * more after that character) for entities, CDATA markers and comments, so that positions inside
+ * an equation can be found in the file (xm_pos.wide). Walks the file and the text together;
+ * at anything it does not expect (a newline written as a reference, a comment across lines)
+ * it gives up, and positions are counted in the text alone as before. */
+static void text_widths(xm_reader *r, const char *text, size_t p, xm_pos *pos)
+{
+    const char *s = r->buf;
+    size_t n = strlen(text), d = 0;
+    int pairs[2 * 64], np = 0;
+    /* text_pos may have stepped into a CDATA section (and over blanks after its opener) */
+    size_t back = p;
+    while (back > 0 && is_blank((unsigned char)s[back - 1]))
+        back--;
+    int cdata = back >= 9 && memcmp(s + back - 9, "<![CDATA[", 9) == 0;
+    while (d < n && p < r->len && np < 64) {
+        size_t extra = 0, take = 1; /* file bytes beyond the text's; text bytes consumed */
+        int marker = cdata ? starts(r, p, "]]>")
+                           : starts(r, p, "<![CDATA[") || starts(r, p, "<!--");
+        if (marker) {
+            size_t q = p + (cdata ? 3 : s[p + 2] == '[' ? 9 : 4);
+            if (!cdata && s[p + 2] == '-') {
+                for (; q < r->len && !starts(r, q, "-->"); q++)
+                    if (s[q] == '\n' || s[q] == '\r')
+                        return;
+                q += 3;
+            } else {
+                cdata = !cdata;
+            }
+            if (d == 0)
+                return;
+            pairs[2 * np] = (int)d - 1;
+            pairs[2 * np + 1] = (int)(q - p);
+            np++;
+            p = q;
+            continue;
+        }
+        if (s[p] == '<' && !cdata)
+            break;
+        if (s[p] == '&' && !cdata) {
+            size_t q = p;
+            while (q < r->len && s[q] != ';' && q - p < 12)
+                q++;
+            if (q >= r->len || s[q] != ';')
+                return;
+            if (s[p + 1] == '#') {
+                unsigned long c = s[p + 2] == 'x' ? strtoul(s + p + 3, NULL, 16)
+                                                  : strtoul(s + p + 2, NULL, 10);
+                if (c == '\n' || c == '\r')
+                    return;
+                take = (size_t)utf8_len(c);
+            }
+            extra = q + 1 - p - take;
+            p = q + 1;
+        } else if (s[p] == '\r') {
+            p += p + 1 < r->len && s[p + 1] == '\n' ? 2 : 1; /* read as one newline */
+        } else {
+            if (s[p] != text[d])
+                return; /* not the text as expected: no widths rather than wrong ones */
+            p++;
+        }
+        d += take;
+        if (extra > 0) {
+            pairs[2 * np] = (int)d - 1;
+            pairs[2 * np + 1] = (int)extra;
+            np++;
+        }
+    }
+    if (np == 0)
+        return;
+    int *w = need(r, ar_alloc(r->a, (size_t)(2 * np) * sizeof(int)));
+    memcpy(w, pairs, (size_t)(2 * np) * sizeof(int));
+    pos->wide = w;
+    pos->nwide = np;
 }
 
 /* ---- the tree ---- */
@@ -450,8 +532,12 @@ static const char *trimmed(xm_reader *r, xmlNode *n) { return trim(content(r, n)
 static const char *equation(xm_reader *r, xmlNode *n, xm_pos *pos)
 {
     char *s = content(r, n);
-    *pos = text_pos(r, n, s);
-    return trim(s);
+    size_t raw;
+    *pos = text_pos(r, n, s, &raw);
+    s = trim(s);
+    if (raw != (size_t)-1)
+        text_widths(r, s, raw, pos);
+    return s;
 }
 
 /* Parses all of s (blanks around it allowed) as a finite decimal number. strtod alone would
@@ -485,7 +571,9 @@ static int number_of(xm_reader *r, xmlNode *n, const char *var, double *out)
     char *s = content(r, n);
     if (number(s, out) == 0)
         return 0;
-    error(r, text_pos(r, n, s), var, "bad number '%.40s' in <%s>", trim(s), (const char *)n->name);
+    size_t raw;
+    error(r, text_pos(r, n, s, &raw), var, "bad number '%.40s' in <%s>", trim(s),
+          (const char *)n->name);
     return -1;
 }
 
@@ -522,7 +610,8 @@ static int flag(xm_reader *r, xmlNode *n, const char *var)
 static int points(xm_reader *r, xmlNode *n, const char *var, double **out)
 {
     char *s = content(r, n);
-    xm_pos pos = text_pos(r, n, s);
+    size_t raw;
+    xm_pos pos = text_pos(r, n, s, &raw);
     const char *sep = attr(r, n, "sep");
     if (!sep || !*sep)
         sep = ",";

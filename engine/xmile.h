@@ -14,6 +14,10 @@
 typedef struct {
     int line; /* 1-based line in the file; 0 = unknown */
     int col;  /* 1-based column (bytes); 0 = unknown */
+    const int *wide; /* equations: pairs (offset in the text, bytes more in the file) where the
+                        file spells one character with several (&lt;) or inserts markup
+                        (<![CDATA[), in order; NULL when none */
+    int nwide;       /* pairs in wide */
 } xm_pos;
 
 typedef enum { XM_GF_CONTINUOUS = 0, XM_GF_EXTRAPOLATE, XM_GF_DISCRETE } xm_gf_type;

@@ -72,8 +72,15 @@ static const bad_case cases[] = {
      .lines = {":13:17: error: in 'Effect': graphical function has 3 x points but 4 y points"}},
     {.file = "unknown_dimension.xmile", .status = SD_EMODEL,
      .lines = {":17:13: error: in 'Population': unknown dimension 'Regions'"}},
+    {.file = "escaped_columns.xmile", .status = SD_EMODEL,
+     .lines = {":9:57: error: in 'a': unknown variable 'nosuch'",
+               ":10:49: error: in 'b': unknown variable 'nosuch2'",
+               ":11:20: error: in 'c': unknown variable '\xc3\xa9\xc3\xa9'",
+               ":11:35: error: in 'c': unknown variable 'nosuch3'",
+               ":13:4: error: in 'd': unknown variable 'x'",
+               ":13:20: error: in 'd': unknown variable 'nosuch4'"}},
     {.file = "macro_recursive.xmile", .status = SD_EMODEL,
-     .lines = {":12:40: error: in 'FACT#32.result': macro 'FACT' expands more than 32 levels "
+     .lines = {":12:43: error: in 'FACT#32.result': macro 'FACT' expands more than 32 levels "
                "deep (is it recursive without end?)"}},
     {.file = "module_without_model.xmile", .status = SD_EMODEL,
      .lines = {":11:13: error: in 'Hares': module refers to model 'Hares', which the file does "
