@@ -9,6 +9,7 @@
  * does the solve; it allocates once per run, before the step loop.
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <kinsol/kinsol.h>
@@ -90,10 +91,12 @@ int eq_solve(sd_sim *s)
         goto out;
     int flag = KINSol(mem, x, KIN_LINESEARCH, scale, scale);
     if (flag < 0) {
+        char *name = KINGetReturnFlagName(flag); /* malloc'd by SUNDIALS: ours to free */
         dg_error(s->d, m->path, 0, 0, NULL,
                  "the static-equilibrium solve did not converge (KINSOL: %s); check the "
                  "simple:solve starting values and that the steady stocks can come to rest",
-                 KINGetReturnFlagName(flag));
+                 name ? name : "?");
+        free(name);
         goto out;
     }
     /* leave the simulation at the solution's initial values */

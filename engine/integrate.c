@@ -9,6 +9,7 @@
  * own times while STEP, PULSE and RAMP keep reading the step's start time.
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cvode/cvode.h>
@@ -328,8 +329,10 @@ int ig_run_cvode(sd_sim *s)
         if (flag == CV_SUCCESS)
             flag = CVode(mem, target, y, &tret, CV_NORMAL);
         if (flag < 0) {
+            char *name = CVodeGetReturnFlagName(flag); /* malloc'd by SUNDIALS: ours to free */
             dg_error(s->d, m->path, 0, 0, NULL, "CVODE failed at time %g: %s", tret,
-                     CVodeGetReturnFlagName(flag));
+                     name ? name : "?");
+            free(name);
             rc = SD_ERUN;
             goto done;
         }

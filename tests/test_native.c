@@ -695,7 +695,7 @@ static const char *nv_new_cache(nv_fixture *fx)
 /* The files of a cache folder. */
 typedef struct {
     int c, so, other;    /* names ending in .c, in .so, anything else */
-    char cname[4][256];  /* the first .c files' paths */
+    char cname[4][4352]; /* the first .c files' paths (a folder's path and a file name) */
 } nv_files;
 
 static void nv_list(const char *dir, nv_files *f)
@@ -709,7 +709,7 @@ static void nv_list(const char *dir, nv_files *f)
         if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
             continue;
         if (n > 2 && strcmp(e->d_name + n - 2, ".c") == 0) {
-            if (f->c < 4)
+            if (f->c < 4 && strlen(dir) < 4096)
                 snprintf(f->cname[f->c], sizeof f->cname[0], "%s/%s", dir, e->d_name);
             f->c++;
         } else if (n > 3 && strcmp(e->d_name + n - 3, ".so") == 0) {
@@ -892,7 +892,7 @@ static void test_stale_cache(void **state)
     nv_files f;
     nv_list(dir, &f);
     assert_int_equal(f.c, 1);
-    char a[256];
+    char a[sizeof f.cname[0]];
     snprintf(a, sizeof a, "%s", f.cname[0]);
     char *source = cr_slurp(a);
     assert_non_null(source);
