@@ -250,9 +250,10 @@ static void test_sampled_input(void **state)
         double y[SX_MAX_STATE], dy[SX_MAX_STATE];
         sx_initial_state(&m, y);
         for (int i = -5; i < 3 * NS; i++) {
-            double t = i % 3 == 0 ? (uneven ? tu : ts)[(i / 3) % NS] : 0.6 * i / (3.0 * NS);
-            if (i < 0)
-                t = 0.01 * i;
+            /* before the record, at its sample times, and between them */
+            double t = i < 0            ? 0.01 * i
+                       : i % 3 == 0     ? (uneven ? tu : ts)[(i / 3) % NS]
+                                        : 0.6 * i / (3.0 * NS);
             sx_deriv(&m, t, y, dy, NULL);
             assert_close(dy[6 + 2], 2 * sx_series_at(&p.v_series[2], t), 1e-12);
             assert_close(dy[6 + 0], 0, 0);
