@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "clirun.h"
 #include "rows.h"
 #include "simple.h"
 #include "testmodel.h"
@@ -188,20 +189,18 @@ static void test_chain_threads(void **state)
     check_concurrent_sims(m, "k", rates, SD_NATIVE_AUTO);
 
     /* as native code, eight threads compiling the eight settings into one empty cache */
-    char cache[] = "/tmp/simple-threads-XXXXXX";
-    assert_non_null(mkdtemp(cache));
+    cr_run *cache = cr_new("threads-cache");
+    assert_non_null(cache);
     const char *old = getenv("SIMPLE_CACHE_DIR");
     char *saved = old ? strdup(old) : NULL;
-    assert_int_equal(setenv("SIMPLE_CACHE_DIR", cache, 1), 0);
+    assert_int_equal(setenv("SIMPLE_CACHE_DIR", cache->dir, 1), 0);
     check_concurrent_sims(m, "k", rates, SD_NATIVE_ON);
     if (saved)
         setenv("SIMPLE_CACHE_DIR", saved, 1);
     else
         unsetenv("SIMPLE_CACHE_DIR");
     free(saved);
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", cache);
-    assert_int_equal(system(cmd), 0);
+    assert_int_equal(cr_free(cache), 0);
 
     /* the chain conserves its content: sum of the stocks = 100 * gain at every row */
     result r = {0};
