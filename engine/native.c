@@ -153,23 +153,6 @@ static const char *nt_compiler(char *buf, size_t size)
     return NULL;
 }
 
-/* The compiler's options. ISO C, no contraction into fused multiply-adds, no fast-math; and
- * the functions of libm that are not correctly rounded are not builtins, since gcc would
- * rewrite pow(x, 2) as x * x and pow(x, -1) as 1 / x, which can differ in the last bit from
- * the pow the interpreter calls (sqrt, fabs, floor, trunc and fmod are exact either way). */
-#define NT_FLAGS                                                                               \
-    X("-std=c99") X("-O2") X("-fPIC") X("-shared") X("-ffp-contract=off")                      \
-    X("-fno-math-errno") X("-fno-builtin-pow") X("-fno-builtin-exp") X("-fno-builtin-log")      \
-    X("-fno-builtin-log10") X("-fno-builtin-sin") X("-fno-builtin-cos") X("-fno-builtin-tan")   \
-    X("-fno-builtin-asin") X("-fno-builtin-acos") X("-fno-builtin-atan")                       \
-    X("-fno-builtin-sinh") X("-fno-builtin-cosh") X("-fno-builtin-tanh") X("-w")
-
-/* The first line of every cached source: an object compiled with other options is another
- * object, so the options are part of what the cache compares. */
-#define X(flag) " " flag
-static const char nt_flags_line[] = "/* cc" NT_FLAGS " */\n";
-#undef X
-
 /* Runs the compiler on src into obj (a temporary name), its messages into log. */
 static int nt_compile(const char *cc, const char *src, const char *obj, const char *log)
 {
@@ -211,26 +194,10 @@ static int nt_open(const char *obj, nt_code *code)
     return NT_OK;
 }
 
-static int nt_load_text(const char *text, size_t size, int may_compile, nt_code *code,
-                        char *log, size_t logsize);
-
 int nt_load(const nt_source *src, int may_compile, nt_code *code, char *log, size_t logsize)
 {
-    size_t head = sizeof nt_flags_line - 1;
-    char *text = malloc(head + src->size + 1);
-    if (!text)
-        return NT_LOAD_FAILED;
-    memcpy(text, nt_flags_line, head);
-    memcpy(text + head, src->text, src->size + 1);
-    int rc = nt_load_text(text, head + src->size, may_compile, code, log, logsize);
-    free(text);
-    return rc;
-}
-
-/* nt_load for the whole text of the file, the options' line included. */
-static int nt_load_text(const char *text, size_t size, int may_compile, nt_code *code,
-                        char *log, size_t logsize)
-{
+    const char *text = src->text;
+    size_t size = src->size;
     char dir[4096], name[33], base[4200], cpath[4300], opath[4300], tmpobj[4300], ccbuf[4096];
     memset(code, 0, sizeof *code);
     if (log && logsize)

@@ -32,6 +32,19 @@ NT_ABI
 #define NT_STR(...) NT_STR_(__VA_ARGS__)
 #define NT_TEXT NT_STR(NT_ABI)
 
+/* The C compiler's options for generated files, as X(flag) items. ISO C, no contraction into
+ * fused multiply-adds, no fast-math; and the libm functions that are not correctly rounded are
+ * not builtins, since gcc would rewrite pow(x, 2) as x * x and pow(x, -1) as 1 / x, which can
+ * differ in the last bit from the pow the interpreter calls (sqrt, fabs, floor, trunc and fmod
+ * are exact either way). native_gen.c writes them into the first line of every file, so that
+ * the cache, which compares whole files, takes other options for another object. */
+#define NT_FLAGS                                                                               \
+    X("-std=c99") X("-O2") X("-fPIC") X("-shared") X("-ffp-contract=off")                      \
+    X("-fno-math-errno") X("-fno-builtin-pow") X("-fno-builtin-exp") X("-fno-builtin-log")      \
+    X("-fno-builtin-log10") X("-fno-builtin-sin") X("-fno-builtin-cos") X("-fno-builtin-tan")   \
+    X("-fno-builtin-asin") X("-fno-builtin-acos") X("-fno-builtin-atan")                       \
+    X("-fno-builtin-sinh") X("-fno-builtin-cosh") X("-fno-builtin-tanh") X("-w")
+
 /* The functions every generated file defines. */
 typedef void (*nt_constants_fn)(double *v);                         /* run-constant results */
 typedef void (*nt_eval_fn)(double *v, double time, const nt_env *e); /* one evaluation */
