@@ -63,12 +63,20 @@ void bk_error(bk_lower *L, const ps_node *n, const char *fmt, ...)
     ;
 /* A new node, in the model's arena. */
 ps_node *bk_node(bk_lower *L, ps_kind kind, int nargs);
+/* 1 with *out when n is a tree of number literals and arithmetic (a constant written out, as
+ * "-3" or "2 * 5"); 0 when it holds anything else. */
+int bk_fold(const ps_node *n, double *out);
 /* The limits the model is compiled under (limit.h: lm_get, lm_text for the message). */
 const sd_limits *bk_limits(const bk_lower *L);
 
 /* Rewrites `call` (whose arguments are already lowered); returns the replacement, or NULL
  * after recording an error with bk_error. */
 typedef ps_node *(*bk_lower_fn)(bk_lower *L, ps_node *call);
+/* Checks a call of an evaluating block at compile time, before names are resolved (the
+ * argument count is right): what its arguments can be seen to be wrong (a constant out of its
+ * domain, folded with bk_fold) is an error at its position, bk_error; what only the run can
+ * know, eval turns into NaN. */
+typedef void (*bk_check_fn)(bk_lower *L, const ps_node *call);
 
 enum {
     BK_TIME_VARYING = 1u << 0, /* the result changes with time even when the arguments do not
@@ -86,6 +94,7 @@ typedef struct {
     bk_eval_state_fn eval_state; /* evaluator of a block with per-call state, or NULL */
     int n_state;          /* doubles of state per call site (with eval_state) */
     bk_lower_fn lower;    /* lowering hook, or NULL when the block evaluates */
+    bk_check_fn check;    /* with eval or eval_state: a compile-time check of the call, or NULL */
     const char *synopsis; /* one line for help and messages: "ABS(x): absolute value of x" */
     const char *native;   /* how generated native code computes it without calling eval: the
                              <math.h> function of one argument that eval is ("fabs"), or "time"

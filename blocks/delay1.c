@@ -9,7 +9,9 @@
 static ps_node *delay1_lower(bk_lower *L, ps_node *call)
 {
     ps_node *input = bk_dly_once(L, call->args[0], "DELAY1_INPUT");
-    ps_node *time = bk_dly_once(L, call->args[1], "DELAY1_TIME");
+    ps_node *time = bk_dly_time(L, call->args[1], "DELAY1", "DELAY1_TIME");
+    if (!time)
+        return NULL;
     ps_node *init = call->nargs > 2 ? call->args[2] : NULL;
     ps_node *r = input && time ? bk_dly_delay_chain(L, input, time, init, 1, "DELAY1") : NULL;
     if (!r)

@@ -10,7 +10,9 @@
 static ps_node *delay3_lower(bk_lower *L, ps_node *call)
 {
     ps_node *input = bk_dly_once(L, call->args[0], "DELAY3_INPUT");
-    ps_node *time = bk_dly_once(L, call->args[1], "DELAY3_TIME");
+    ps_node *time = bk_dly_time(L, call->args[1], "DELAY3", "DELAY3_TIME");
+    if (!time)
+        return NULL;
     ps_node *init = call->nargs > 2 ? bk_dly_once(L, call->args[2], "DELAY3_INIT") : NULL;
     ps_node *r = input && time ? bk_dly_delay_chain(L, input, time, init, 3, "DELAY3") : NULL;
     if (!r)

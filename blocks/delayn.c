@@ -35,7 +35,9 @@ static ps_node *delayn_lower(bk_lower *L, ps_node *call)
     if (n < 0)
         return NULL;
     ps_node *input = bk_dly_once(L, call->args[0], "DELAYN_INPUT");
-    ps_node *time = bk_dly_once(L, call->args[1], "DELAYN_TIME");
+    ps_node *time = bk_dly_time(L, call->args[1], "DELAYN", "DELAYN_TIME");
+    if (!time)
+        return NULL;
     ps_node *init = call->nargs > 3 ? bk_dly_once(L, call->args[3], "DELAYN_INIT") : NULL;
     ps_node *r = input && time ? bk_dly_delay_chain(L, input, time, init, n, "DELAYN") : NULL;
     if (!r)

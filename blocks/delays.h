@@ -11,6 +11,11 @@
 /* arg itself when it is cheap and stateless to read in several places (a number, a plain
  * name), else a reference to a hidden auxiliary computing it once per evaluation (smthn.c). */
 ps_node *bk_dly_once(bk_lower *L, ps_node *arg, const char *what);
+/* The delay or averaging time argument of fn ("DELAY1") once (bk_dly_once): refused at its
+ * position when it is a negative number, and when it may change, made NaN while it is
+ * negative, so that the run stops naming the variable rather than the stocks running away. NULL
+ * after an error (reported). */
+ps_node *bk_dly_time(bk_lower *L, ps_node *arg, const char *fn, const char *what);
 /* The order given as argument i of call (a constant, rounded, at least 1), or -1 after
  * recording an error; fn is the function's name for messages ("SMTHN"). */
 int bk_dly_order(bk_lower *L, const ps_node *call, int i, const char *fn);

@@ -10,7 +10,9 @@
 static ps_node *forcst_lower(bk_lower *L, ps_node *call)
 {
     ps_node *input = bk_dly_once(L, call->args[0], "FORCST_INPUT");
-    ps_node *time = bk_dly_once(L, call->args[1], "FORCST_TIME");
+    ps_node *time = bk_dly_time(L, call->args[1], "FORCST", "FORCST_TIME");
+    if (!time)
+        return NULL;
     ps_node *initial = call->nargs > 3 ? call->args[3] : NULL;
     ps_node *trend = input && time ? bk_dly_trend(L, input, time, initial, "FORCST") : NULL;
     ps_node *r = NULL;

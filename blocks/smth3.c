@@ -7,7 +7,9 @@
 static ps_node *smth3_lower(bk_lower *L, ps_node *call)
 {
     ps_node *input = bk_dly_once(L, call->args[0], "SMTH3_INPUT");
-    ps_node *time = bk_dly_once(L, call->args[1], "SMTH3_TIME");
+    ps_node *time = bk_dly_time(L, call->args[1], "SMTH3", "SMTH3_TIME");
+    if (!time)
+        return NULL;
     ps_node *init = call->nargs > 2 ? bk_dly_once(L, call->args[2], "SMTH3_INIT") : input;
     ps_node *r = input && time && init ? bk_dly_smooth_chain(L, input, time, init, 3, "SMTH3")
                                        : NULL;

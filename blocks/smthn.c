@@ -17,31 +17,31 @@ ps_node *bk_dly_once(bk_lower *L, ps_node *arg, const char *what)
     return bk_ref(L, bk_hidden_aux(L, arg, what));
 }
 
-/* Folds a tree of number literals and arithmetic into *out; 0 when it holds anything else. */
-static int bk_dly_fold(const ps_node *n, double *out)
+ps_node *bk_dly_time(bk_lower *L, ps_node *arg, const char *fn, const char *what)
 {
-    double a, b;
-    switch (n->kind) {
-    case PS_NUM: *out = n->num; return 1;
-    case PS_UNARY:
-        if (n->op == PS_NOT || !bk_dly_fold(n->args[0], &a))
-            return 0;
-        *out = n->op == PS_NEG ? -a : a;
-        return 1;
-    case PS_BINARY:
-        if (!bk_dly_fold(n->args[0], &a) || !bk_dly_fold(n->args[1], &b))
-            return 0;
-        switch (n->op) {
-        case PS_ADD: *out = a + b; return 1;
-        case PS_SUB: *out = a - b; return 1;
-        case PS_MUL: *out = a * b; return 1;
-        case PS_DIV: *out = a / b; return 1;
-        case PS_POW: *out = pow(a, b); return 1;
-        case PS_MOD: *out = a - b * floor(a / b); return 1;
-        default: return 0;
+    double x;
+    if (bk_fold(arg, &x)) {
+        if (x < 0) {
+            bk_error(L, arg, "%s's %s must not be negative, not %g", fn,
+                     fn[0] == 'D' ? "delay time" : "averaging time", x);
+            return NULL;
         }
-    default: return 0;
+        return bk_dly_once(L, arg, what);
     }
+    /* IF t < 0 THEN NaN ELSE t, over t computed once */
+    ps_node *t = bk_dly_once(L, arg, what);
+    ps_node *test = t ? bk_binary(L, PS_LT, t, bk_num(L, 0)) : NULL;
+    ps_node *guard = test ? bk_node(L, PS_IF, 3) : NULL;
+    if (guard) {
+        guard->args[0] = test;
+        guard->args[1] = bk_num(L, NAN);
+        guard->args[2] = t;
+        guard->offset = arg->offset;
+    }
+    ps_node *r = guard && guard->args[1] ? bk_ref(L, bk_hidden_aux(L, guard, what)) : NULL;
+    if (!r)
+        bk_error(L, arg, "out of memory lowering %s", fn);
+    return r;
 }
 
 /* The order given as argument i of call (a constant, rounded, at least 1), or -1 after
@@ -50,7 +50,7 @@ int bk_dly_order(bk_lower *L, const ps_node *call, int i, const char *fn)
 {
     const ps_node *arg = call->args[i];
     double x;
-    if (!bk_dly_fold(arg, &x) || !isfinite(x)) {
+    if (!bk_fold(arg, &x) || !isfinite(x)) {
         bk_error(L, arg, "%s's order must be a constant number", fn);
         return -1;
     }
@@ -107,7 +107,9 @@ static ps_node *smthn_lower(bk_lower *L, ps_node *call)
     if (n < 0)
         return NULL;
     ps_node *input = bk_dly_once(L, call->args[0], "SMTHN_INPUT");
-    ps_node *time = bk_dly_once(L, call->args[1], "SMTHN_TIME");
+    ps_node *time = bk_dly_time(L, call->args[1], "SMTHN", "SMTHN_TIME");
+    if (!time)
+        return NULL;
     ps_node *init = call->nargs > 3 ? bk_dly_once(L, call->args[3], "SMTHN_INIT") : input;
     ps_node *r = input && time && init ? bk_dly_smooth_chain(L, input, time, init, n, "SMTHN")
                                        : NULL;

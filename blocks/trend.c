@@ -29,7 +29,9 @@ ps_node *bk_dly_trend(bk_lower *L, ps_node *input, ps_node *time, ps_node *initi
 static ps_node *trend_lower(bk_lower *L, ps_node *call)
 {
     ps_node *input = bk_dly_once(L, call->args[0], "TREND_INPUT");
-    ps_node *time = bk_dly_once(L, call->args[1], "TREND_TIME");
+    ps_node *time = bk_dly_time(L, call->args[1], "TREND", "TREND_TIME");
+    if (!time)
+        return NULL;
     ps_node *initial = call->nargs > 2 ? call->args[2] : NULL;
     ps_node *r = input && time ? bk_dly_trend(L, input, time, initial, "TREND") : NULL;
     if (!r)

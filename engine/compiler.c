@@ -587,6 +587,8 @@ static ps_node *cc_lower_node(bk_lower *L, ps_node *n, const cc_lower_env *env)
     if (mac)
         return cc_expand_macro(L, n, mac, env->f, env->depth);
     const bk_block *b = bk_find(n->name);
+    if (b && b->check && n->nargs >= b->min_args && n->nargs <= b->max_args)
+        b->check(L, n);
     if (!b || !b->lower)
         return n;
     if (n->nargs < b->min_args || n->nargs > b->max_args) {

@@ -5,6 +5,7 @@
  */
 #include "compile.h"
 
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -26,6 +27,32 @@ ps_node *bk_node(bk_lower *L, ps_kind kind, int nargs)
 }
 
 const sd_limits *bk_limits(const bk_lower *L) { return &L->cc->m->limits; }
+
+int bk_fold(const ps_node *n, double *out)
+{
+    double a, b;
+    switch (n->kind) {
+    case PS_NUM: *out = n->num; return 1;
+    case PS_UNARY:
+        if (n->op == PS_NOT || !bk_fold(n->args[0], &a))
+            return 0;
+        *out = n->op == PS_NEG ? -a : a;
+        return 1;
+    case PS_BINARY:
+        if (!bk_fold(n->args[0], &a) || !bk_fold(n->args[1], &b))
+            return 0;
+        switch (n->op) {
+        case PS_ADD: *out = a + b; return 1;
+        case PS_SUB: *out = a - b; return 1;
+        case PS_MUL: *out = a * b; return 1;
+        case PS_DIV: *out = a / b; return 1;
+        case PS_POW: *out = pow(a, b); return 1;
+        case PS_MOD: *out = a - b * floor(a / b); return 1;
+        default: return 0;
+        }
+    default: return 0;
+    }
+}
 
 void bk_error(bk_lower *L, const ps_node *n, const char *fmt, ...)
 {

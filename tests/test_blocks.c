@@ -383,7 +383,7 @@ static void test_pulse(void **state)
         bk_ctx c = at(t[i], t[i], 0.5);
         assert_close(CALL(&c, "pulse", 10, 2), want[i], 0);
         assert_close(CALL(&c, "pulse", 10, 2, 0), want[i], 0); /* interval 0 = once */
-        assert_close(CALL(&c, "pulse", 10, 2, -1), want[i], 0);
+        assert_true(isnan(CALL(&c, "pulse", 10, 2, -1))); /* no meaning: the run stops */
     }
 
     /* Repeating every 1.5 from 1, DT 0.5: at 1, 2.5, 4, 5.5 and not in between. */

@@ -324,6 +324,75 @@ static void test_order_errors(void **state)
                   "SMTH1 takes 2 to 3 arguments, not 1");
 }
 
+/* A negative delay or averaging time, or PULSE interval, has no meaning (accepted before:
+ * the delay's stocks ran away, PULSE pulsed once): refused where it is written as a number,
+ * and when it is computed, the run stops naming the variable the moment it is negative. */
+static void test_negative_times(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *eqn;  /* the call */
+        const char *arg;  /* the argument refused, where the message points */
+        const char *want; /* the message */
+    } cases[] = {
+        {"DELAY1(x, -3)", "-3", "DELAY1's delay time must not be negative, not -3"},
+        {"DELAY3(x, 2 - 5)", "2 - 5", "DELAY3's delay time must not be negative, not -3"},
+        {"DELAYN(x, -1, 4)", "-1", "DELAYN's delay time must not be negative, not -1"},
+        {"SMTH1(x, -0.5)", "-0.5", "SMTH1's averaging time must not be negative, not -0.5"},
+        {"TREND(x, -1)", "-1", "TREND's averaging time must not be negative, not -1"},
+        {"PULSE(1, 2, -1)", "-1", "PULSE's interval must not be negative, not -1"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char text[1024], want[400];
+        snprintf(text, sizeof text, HEAD SPECS(0, 5, 1) VARS(AUX("x", "1") "%s"),
+                 "<aux name=\"d\"><eqn>");
+        snprintf(text + strlen(text) - strlen("</variables></model></xmile>\n"), 400,
+                 "%s</eqn></aux>\n</variables></model></xmile>\n", cases[i].eqn);
+        /* line 6, after '<aux name="d"><eqn>' (19 characters) */
+        snprintf(want, sizeof want, "test.xmile:6:%d: error: in 'd': %s",
+                 20 + (int)(strstr(cases[i].eqn, cases[i].arg) - cases[i].eqn), cases[i].want);
+        sd_diags *d = sd_diags_new();
+        sd_model *m = NULL;
+        assert_int_equal(sd_model_load_buffer(text, strlen(text), "test.xmile", d, &m),
+                         SD_EMODEL);
+        if (sd_diags_count(d) != 1 || strcmp(sd_diags_message(d, 0), want) != 0) {
+            sd_diags_print(d, stderr);
+            fail_msg("%s: expected %s", cases[i].eqn, want);
+        }
+        sd_diags_free(d);
+    }
+    /* computed: 5.5 - TIME turns negative after time 5 (at 5 it is 0.5, not 0, which would
+     * divide by zero first). DELAY1's output is the outflow, NaN at once; SMTH1's is the stock,
+     * which takes the NaN flow one step later. */
+    static const struct {
+        const char *eqn;  /* the call */
+        const char *when; /* the message's end */
+    } computed[] = {
+        {"DELAY1(x, t)", "in 'd': value is NaN at time 6"},
+        {"SMTH1(x, t)", "in 'd': value is NaN at time 7"},
+        {"PULSE(1, 1, t)", "in 'd': value is NaN at time 6"},
+    };
+    for (size_t i = 0; i < sizeof computed / sizeof computed[0]; i++) {
+        char text[1024];
+        snprintf(text, sizeof text,
+                 HEAD SPECS(0, 10, 1) VARS(AUX("x", "1") AUX("t", "5.5 - TIME") "<aux name=\"d\">"
+                                                                            "<eqn>%s</eqn></aux>"),
+                 computed[i].eqn);
+        sd_model *m = tm_load_buffer(text, strlen(text), "test.xmile");
+        sd_diags *d = sd_diags_new();
+        sd_sim *s = sd_sim_new(m, NULL, d);
+        assert_non_null(s);
+        assert_int_equal(sd_sim_run(s, NULL, NULL, d), SD_ERUN);
+        if (sd_diags_count(d) != 1 || !strstr(sd_diags_message(d, 0), computed[i].when)) {
+            sd_diags_print(d, stderr);
+            fail_msg("%s", computed[i].eqn);
+        }
+        sd_sim_free(s);
+        sd_model_free(m);
+        sd_diags_free(d);
+    }
+}
+
 /* ---- TREND, FORCST ---- */
 
 /* For a ramp x = a + b t the smooth settles at x - b T, so TREND tends to b / (x - b T). */
@@ -450,6 +519,7 @@ int main(void)
         cmocka_unit_test(test_initial_values),
         cmocka_unit_test(test_nested),
         cmocka_unit_test(test_order_errors),
+        cmocka_unit_test(test_negative_times),
         cmocka_unit_test(test_trend_ramp),
         cmocka_unit_test(test_trend_initial_and_forcst),
         cmocka_unit_test(test_delay_ramp),
