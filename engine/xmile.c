@@ -729,14 +729,27 @@ static xm_gf *read_gf(xm_reader *r, xmlNode *g, const char *var)
         error(r, gf->pos, var, "graphical function has neither <xpts> nor <xscale>");
         return NULL;
     }
-    for (int i = 1; i < gf->n; i++) {
-        if (gf->x[i] < gf->x[i - 1]) {
-            error(r, gf->pos, var, "x values of the graphical function decrease at point %d",
-                  i + 1);
-            return NULL;
+    int unordered = 0; /* reported, but the table stays a table for the compiler's checks */
+    for (int i = 1; i < gf->n && !unordered; i++) {
+        if (xscale && !(gf->x[i] > gf->x[i - 1])) {
+            error(r, elem_pos(r, xscale), var, "<xscale> needs min below max, not min %g and "
+                                               "max %g",
+                  gf->x[0], gf->x[gf->n - 1]);
+            unordered = 1;
+        } else if (gf->x[i] < gf->x[i - 1]) {
+            error(r, gf->pos, var, "x values of the graphical function decrease at point %d (%g "
+                                   "after %g)",
+                  i + 1, gf->x[i], gf->x[i - 1]);
+            unordered = 1;
+        } else if (gf->x[i] == gf->x[i - 1]) {
+            /* a step drawn as two points at one x: tools write such tables, but --gf's files
+             * may not have one, so it is said */
+            warning(r, gf->pos, var, "x values of the graphical function repeat at point %d "
+                                     "(%g): the table jumps there from %g to %g",
+                    i + 1, gf->x[i], gf->y[i - 1], gf->y[i]);
         }
     }
-    return r->nerr == bad ? gf : NULL;
+    return r->nerr == bad + unordered ? gf : NULL;
 }
 
 /* ---- variables ---- */
@@ -1004,6 +1017,40 @@ static void read_behavior(xm_reader *r, xmlNode *n, xm_file *f)
     }
 }
 
+/* One element's canonical name and where it is, for sorting. */
+typedef struct {
+    const char *canon; /* ps_canonical of its name */
+    int i;             /* its index in the dimension */
+} xm_elem_key;
+
+static int elem_key_cmp(const void *a, const void *b)
+{
+    const xm_elem_key *x = a, *y = b;
+    int c = strcmp(x->canon, y->canon);
+    return c ? c : (x->i > y->i) - (x->i < y->i);
+}
+
+/* Two elements of one name (in any spelling) would make a subscript mean either: each second
+ * one is an error at its <elem>. Sorted, so that a dimension of a million elements costs a
+ * sort, not a million squared comparisons. */
+static void check_elems(xm_reader *r, const xm_dim *dim, const xm_pos *where)
+{
+    xm_elem_key *k = alloc(r, (size_t)dim->size, sizeof *k);
+    for (int i = 0; i < dim->size; i++)
+        k[i] = (xm_elem_key){need(r, ps_canonical(r->a, dim->elems[i])), i};
+    qsort(k, (size_t)dim->size, sizeof *k, elem_key_cmp);
+    for (int i = 1; i < dim->size; i++)
+        if (strcmp(k[i].canon, k[i - 1].canon) == 0 && *k[i].canon) {
+            int j = i - 1;
+            while (j > 0 && strcmp(k[j - 1].canon, k[i].canon) == 0)
+                j--; /* the first of the run */
+            error(r, where[k[i].i], dim->name,
+                  "element '%s' is in the dimension twice (first at line %d; case, spaces and "
+                  "underscores do not make names different)",
+                  dim->elems[k[i].i], where[k[j].i].line);
+        }
+}
+
 static void read_dim(xm_reader *r, xmlNode *n, xm_dim *dim)
 {
     dim->pos = elem_pos(r, n);
@@ -1023,6 +1070,7 @@ static void read_dim(xm_reader *r, xmlNode *n, xm_dim *dim)
     }
     if (nelem) {
         dim->elems = alloc(r, (size_t)nelem, sizeof *dim->elems);
+        xm_pos *where = alloc(r, (size_t)nelem, sizeof *where);
         for (xmlNode *c = first(n); c; c = next(c)) {
             if (!is(c, "elem"))
                 continue;
@@ -1031,8 +1079,10 @@ static void read_dim(xm_reader *r, xmlNode *n, xm_dim *dim)
                 error(r, elem_pos(r, c), dim->name, "<elem> without a name");
                 e = "";
             }
+            where[dim->size] = elem_pos(r, c);
             dim->elems[dim->size++] = e;
         }
+        check_elems(r, dim, where);
     }
     const char *size = attr(r, n, "size");
     if (size) {

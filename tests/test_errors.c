@@ -28,6 +28,7 @@ typedef struct {
     int status;                    /* what sd_model_load returns */
     const char *lines[MAX_LINES];  /* each diagnostic after the file name, in order */
     const char *finding;           /* NULL, or why the engine does not say `lines` yet */
+    int warnings;                  /* how many of the lines are warnings */
     const char *secret[3];         /* text that no message may contain */
 } bad_case;
 
@@ -70,6 +71,15 @@ static const bad_case cases[] = {
      .lines = {":11:13: error: in 'Water': inflow 'Reservoir' is a stock, not a flow"}},
     {.file = "gf_mismatched_points.xmile", .status = SD_EMODEL,
      .lines = {":13:17: error: in 'Effect': graphical function has 3 x points but 4 y points"}},
+    {.file = "gf_repeated_x.xmile", .status = SD_EMODEL, .warnings = 1,
+     .lines = {":14:13: warning: in 'Step': x values of the graphical function repeat at point "
+               "3 (1): the table jumps there from 1 to 3",
+               ":19:17: error: in 'Flat': <xscale> needs min below max, not min 5 and max 5",
+               ":22:13: error: in 'Backwards': x values of the graphical function decrease at "
+               "point 3 (1 after 2)"}},
+    {.file = "dimension_duplicate_element.xmile", .status = SD_EMODEL,
+     .lines = {":14:13: error: in 'Region': element 'north' is in the dimension twice (first at "
+               "line 12; case, spaces and underscores do not make names different)"}},
     {.file = "unknown_dimension.xmile", .status = SD_EMODEL,
      .lines = {":17:13: error: in 'Population': unknown dimension 'Regions'"}},
     {.file = "escaped_columns.xmile", .status = SD_EMODEL,
@@ -220,7 +230,7 @@ static void test_bad_model(void **state)
     char *want = expected_text(c, path);
     char *got = diags_text(d);
     int ok = rc == c->status && m == NULL && strcmp(want, got) == 0 &&
-             sd_diags_errors(d) == sd_diags_count(d) && printed && !*printed;
+             sd_diags_errors(d) == sd_diags_count(d) - c->warnings && printed && !*printed;
     if (!ok) {
         report_mismatch(c, "sd_model_load", want, got);
         print_error("status %d (expected %d), model %p, %d errors of %d, printed '%s'\n", rc,

@@ -596,7 +596,7 @@ static void test_gf_buffer(void **state)
                         "<xscale>");
     assert_string_equal(nth_error(t.d, 3),
                         "t.xmile:7:1: error: in 'p': x values of the graphical function decrease "
-                        "at point 2");
+                        "at point 2 (1 after 2)");
     assert_string_equal(nth_error(t.d, 4),
                         "t.xmile:8:1: error: in 'q': unknown graphical function type 'smooth'");
     rd_done(&t);
@@ -971,8 +971,8 @@ static void test_rewrite(void **state)
     };
     static const char *const whys[] = {
         ": error: w: the model has no variable 'nothing'",
-        ":7: error: w: 'rate of things' has no <element subscript=\"c\"> to replace (give it one "
-        "element per subscript)",
+        (":7: error: w: 'rate of things' has no <element subscript=\"c\"> to replace (give it "
+         "one element per subscript)"),
         ":8: error: w: rate of things[a] is not a graphical function",
     };
     for (int i = 0; i < 3; i++) {
