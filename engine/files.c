@@ -68,6 +68,26 @@ int sd_read_file(const char *path, char **text, size_t *len, sd_diags *d)
     return SD_OK;
 }
 
+int sd_read_text(const char *path, char **text, size_t *len, sd_diags *d)
+{
+    int rc = sd_read_file(path, text, len, d);
+    const char *nul = rc == SD_OK ? memchr(*text, '\0', *len) : NULL;
+    if (!nul)
+        return rc;
+    int line = 1;
+    const char *bol = *text;
+    for (const char *p = *text; p < nul; p++)
+        if (*p == '\n' || (*p == '\r' && p[1] != '\n')) {
+            line++;
+            bol = p + 1;
+        }
+    sd_diags_add(d, path, line, (int)(nul - bol) + 1, "a NUL byte: not a text file");
+    free(*text);
+    *text = NULL;
+    *len = 0;
+    return SD_EMODEL;
+}
+
 struct sd_outfile {
     FILE *f;    /* the temporary file */
     char *path; /* the final name */

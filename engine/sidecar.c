@@ -365,7 +365,7 @@ int sd_sidecar_read(const char *results_path, const char *const *columns, int nc
     sd_diags *why = sd_diags_new();
     char *text = NULL;
     size_t len;
-    int rc = why ? sd_read_file(path, &text, &len, why) : SD_ENOMEM;
+    int rc = why ? sd_read_text(path, &text, &len, why) : SD_ENOMEM;
     if (rc != SD_OK && rc != SD_ENOMEM) {
         const char *m = sd_diags_message(why, 0), *e = m ? strstr(m, ": error: ") : NULL;
         sd_diags_note(d, path, 0, 0, "%s: ignored", e ? e + 9 : "cannot be read");

@@ -78,6 +78,10 @@ int sd_grow_array(void **p, int *cap, int need, size_t elem);
  * *len. SD_OK; SD_EIO ("cannot open file: ...", "cannot read file: ..." in d), SD_EMODEL for a
  * file larger than SD_FILE_MAX, SD_ENOMEM; *text is NULL then. */
 int sd_read_file(const char *path, char **text, size_t *len, sd_diags *d);
+/* sd_read_file for the readers of text (tables, points, control and library files): also
+ * SD_EMODEL, "FILE:LINE:COL: error: a NUL byte: not a text file", when the file holds a NUL
+ * byte, which would end every C string there and silently drop the rest. */
+int sd_read_text(const char *path, char **text, size_t *len, sd_diags *d);
 
 /* A file written whole or not at all: the stream goes to a temporary file beside path, renamed
  * over path by sd_outfile_close(o, 1, d) once everything is written, removed when keep is 0

@@ -114,7 +114,7 @@ sd_csv *sd_csv_read_flags(const char *path, unsigned flags, sd_diags *d)
 {
     size_t len;
     char *buf;
-    if (sd_read_file(path, &buf, &len, d) != SD_OK)
+    if (sd_read_text(path, &buf, &len, d) != SD_OK)
         return NULL;
     sd_csv *t = calloc(1, sizeof *t);
     char *at = buf, *line = NULL;
@@ -228,7 +228,7 @@ int sd_points_read(const char *path, double **xs, double **ys, int *n, sd_diags 
 {
     char *text;
     size_t len;
-    if (sd_read_file(path, &text, &len, d) != SD_OK)
+    if (sd_read_text(path, &text, &len, d) != SD_OK)
         return -1;
     int capx = 0, capy = 0, cnt = 0, line = 0, rc = 0, header_seen = 0;
     double *x = NULL, *y = NULL;

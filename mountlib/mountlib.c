@@ -482,6 +482,18 @@ static int ml_keep_file(sd_mountlib *lib, const char *path, const char **out)
     return SD_OK;
 }
 
+/* The next line at *at, NUL-terminated in place (LF, CRLF or CR ends it); NULL at the end. */
+static char *ml_next_line(char **at)
+{
+    char *p = *at;
+    if (!*p)
+        return NULL;
+    char *e = p + strcspn(p, "\r\n");
+    *at = *e == '\r' && e[1] == '\n' ? e + 2 : *e ? e + 1 : e;
+    *e = '\0';
+    return p;
+}
+
 /* Reads one file into the current group. */
 static int ml_read(sd_mountlib *lib, const char *path, sd_diags *d)
 {
@@ -493,28 +505,27 @@ static int ml_read(sd_mountlib *lib, const char *path, sd_diags *d)
     int rc = ml_keep_file(lib, path, &r.file);
     if (rc != SD_OK)
         return rc;
-    FILE *fp = fopen(path, "r");
-    if (!fp) {
-        sd_diags_add(d, path, 0, 0, "cannot read the mount file: %s", strerror(errno));
-        return SD_EIO;
-    }
-    char *buf = NULL;
-    size_t size = 0;
-    while (rc == SD_OK && getline(&buf, &size, fp) != -1) {
+    /* read whole, as every reader does: one size limit, and no line grows without end */
+    char *text = NULL;
+    size_t len;
+    rc = sd_read_text(path, &text, &len, d);
+    if (rc != SD_OK)
+        return rc;
+    char *at = text, *buf;
+    while (rc == SD_OK && (buf = ml_next_line(&at)) != NULL) {
         r.line++;
         char *hash = strchr(buf, '#');
         if (hash)
             *hash = '\0';
         char *tok[8], *save = NULL;
         int ntok = 0;
-        for (char *t = strtok_r(buf, " \t\r\n", &save); t; t = strtok_r(NULL, " \t\r\n", &save))
+        for (char *t = strtok_r(buf, " \t", &save); t; t = strtok_r(NULL, " \t", &save))
             if (ntok < 8)
                 tok[ntok++] = t;
         if (ntok > 0)
             rc = ml_line(&r, tok, ntok);
     }
-    free(buf);
-    fclose(fp);
+    free(text);
     if (rc == SD_OK) {
         r.line++; /* the part ends at end of file; errors about it point to its 'part' line */
         rc = ml_finish(&r);

@@ -384,7 +384,7 @@ int sd_cases_read(const char *path, const sd_model *m, sd_case_expand_fn expand,
     *out = NULL;
     char *text;
     size_t len;
-    int rc = sd_read_file(path, &text, &len, d);
+    int rc = sd_read_text(path, &text, &len, d);
     if (rc != SD_OK)
         return rc;
     sd_cases *c = calloc(1, sizeof *c);

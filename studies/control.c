@@ -480,7 +480,7 @@ int sd_control_read(const char *path, sd_control **out, sd_diags *d)
     *out = NULL;
     char *text;
     size_t len;
-    int rc = sd_read_file(path, &text, &len, d);
+    int rc = sd_read_text(path, &text, &len, d);
     if (rc != SD_OK)
         return rc;
     rc = sd_control_parse(text, len, path, out, d);

@@ -160,7 +160,7 @@ static int sa_read_file(sd_sample *s, const sd_control *c, sd_diags *d)
 {
     char *path = sa_beside(c->path, c->file), *text = NULL, *buf;
     size_t len;
-    int rc = path ? sd_read_file(path, &text, &len, d) : SD_ENOMEM;
+    int rc = path ? sd_read_text(path, &text, &len, d) : SD_ENOMEM;
     if (rc != SD_OK) {
         free(path);
         return rc;

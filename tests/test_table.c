@@ -239,6 +239,29 @@ static void test_points(void **state)
         assert_string_equal(only_message(d), want);
         sd_diags_free(d);
     }
+    /* NUL bytes (a line of them once read as the end of the file, the points before it
+     * taken silently), for the points and for a table */
+    static const char nul_points[] = "x,y\n0,0\n1,2\n\0\0\0\0\n5,7\n";
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(nul_points, 1, sizeof nul_points - 1, f), sizeof nul_points - 1);
+    assert_int_equal(fclose(f), 0);
+    d = sd_diags_new();
+    x = y = NULL;
+    assert_int_equal(sd_points_read(path, &x, &y, &n, d), -1);
+    snprintf(want, sizeof want, "%s:4:1: error: a NUL byte: not a text file", path);
+    assert_string_equal(only_message(d), want);
+    sd_diags_free(d);
+    static const char nul_table[] = "time,a\n0,1\n1,2\0\n";
+    f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(nul_table, 1, sizeof nul_table - 1, f), sizeof nul_table - 1);
+    assert_int_equal(fclose(f), 0);
+    d = sd_diags_new();
+    assert_null(sd_csv_read(path, d));
+    snprintf(want, sizeof want, "%s:3:4: error: a NUL byte: not a text file", path);
+    assert_string_equal(only_message(d), want);
+    sd_diags_free(d);
 }
 
 static void test_write(void **state)
