@@ -24,9 +24,26 @@ option(SIMPLE_SHOCK "Build the shock toolkit (shock/, mountlib/), its subcommand
 option(SIMPLE_STUDIES "Build the studies (studies/), their subcommands and tests" ON)
 option(SIMPLE_WITH_MPI "Build the studies with MPI when it is found" ON)
 option(SIMPLE_REPORT "Build the presentation library (report/), its subcommands and tests" ON)
+option(SIMPLE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer, and with clang
+  the libFuzzer targets of tests/fuzz/ (tools/test's second build, build-asan/)" OFF)
 add_compile_options(-Wall -Wextra -Wpedantic -Wmissing-prototypes)
 if(SIMPLE_WERROR)
   add_compile_options(-Werror)
+endif()
+# The sanitizers stop at the first error (no recovery), so that a test fails on it. With clang
+# every object is also instrumented for libFuzzer's coverage (fuzzer-no-link), so that one build
+# serves the suite and the fuzz targets.
+set(SIMPLE_FUZZ OFF)
+if(SIMPLE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_C_COMPILER_ID MATCHES "Clang")
+    add_compile_options(-fsanitize=fuzzer-no-link)
+    set(SIMPLE_FUZZ ON)
+  else()
+    message(STATUS "not clang: the fuzz targets are not built (tools/test uses clang)")
+  endif()
 endif()
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
@@ -200,6 +217,45 @@ foreach(src ${BENCH_SOURCES})
   endif()
 endforeach()
 
+# Fuzz targets (libFuzzer; run by tools/fuzz, briefly by tools/test): tests/fuzz/fuzz_*.c, each
+# one reader or stage. Like a test, one that includes an engine header other than simple.h is
+# white-box and links the engine's objects with every symbol visible; the others link the
+# libraries as any program does (shock.h, studies.h as for tests).
+if(SIMPLE_FUZZ)
+  file(GLOB FUZZ_SOURCES CONFIGURE_DEPENDS tests/fuzz/fuzz_*.c)
+  foreach(src ${FUZZ_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    simple_uses(${src} uses)
+    if((uses_shock AND NOT SIMPLE_SHOCK) OR (uses_studies AND NOT SIMPLE_STUDIES))
+      continue()
+    endif()
+    file(STRINGS ${src} includes REGEX "^#include \"[^\"]+\"")
+    set(whitebox OFF)
+    foreach(inc ${includes})
+      string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" inc "${inc}")
+      if(NOT inc STREQUAL "simple.h" AND EXISTS ${CMAKE_SOURCE_DIR}/engine/${inc})
+        set(whitebox ON)
+      endif()
+    endforeach()
+    add_executable(${name} ${src})
+    target_include_directories(${name} PRIVATE tests/fuzz)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    if(whitebox)
+      target_link_libraries(${name} PRIVATE simple_engine_internal)
+    else()
+      target_link_libraries(${name} PRIVATE simple_engine)
+    endif()
+    if(uses_shock)
+      target_link_libraries(${name} PRIVATE simple_shock)
+    endif()
+    if(uses_studies)
+      target_link_libraries(${name} PRIVATE simple_studies)
+    endif()
+    list(APPEND SIMPLE_FUZZ_TARGETS ${name})
+  endforeach()
+  add_custom_target(fuzz DEPENDS ${SIMPLE_FUZZ_TARGETS})
+endif()
+
 enable_testing()
 if(CMOCKA_FOUND)
   # tests/*.c that are not tests themselves (csvcompare.c, ...) are shared by the tests; they
@@ -261,8 +317,15 @@ if(CMOCKA_FOUND)
       $<$<BOOL:${SIMPLE_SHOCK}>:SIMPLE_SHOCK>)
     add_test(NAME ${name} COMMAND ${name})
     # compiled native code goes to the build folder, never to the user's cache
-    set_tests_properties(${name} PROPERTIES ENVIRONMENT
-      "SIMPLE_BINARY=$<TARGET_FILE:simple>;SIMPLE_CACHE_DIR=${CMAKE_BINARY_DIR}/native-cache")
+    set(env "SIMPLE_BINARY=$<TARGET_FILE:simple>;SIMPLE_CACHE_DIR=${CMAKE_BINARY_DIR}/native-cache")
+    if(SIMPLE_SANITIZE)
+      # for the test and every simple it runs: stop at the first error, leaks included,
+      # except the third-party caches tests/lsan.supp names
+      list(APPEND env "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:detect_stack_use_after_return=1"
+           "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"
+           "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
+    endif()
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${env}")
   endforeach()
 else()
   message(WARNING "cmocka not found: tests are not built (tools/setup installs libcmocka-dev)")

@@ -310,6 +310,7 @@ static void test_endless_file(void **state)
         skip();
         return;
     }
+    tu_skip_asan("its address space limit leaves no room for the sanitizer's shadow memory");
     cr_run *p = scratch();
     p->mem_limit = (size_t)512 << 20;
     const char *args[] = {"/dev/zero", NULL};

@@ -139,8 +139,8 @@ static void test_parse(void **state)
                           "steps takes a whole number from 1 to 1000000000000000000, not ''",
                           "nesting takes a whole number from 1 to 2000, not '2001'",
                           "steps takes a whole number from 1 to 1000000000000000000, not '-3'",
-                          "steps takes a whole number from 1 to 1000000000000000000, not "
-                          "'1e400'"};
+                          ("steps takes a whole number from 1 to 1000000000000000000, not "
+                           "'1e400'")};
     for (int i = 0; i < 7; i++)
         snprintf(want[2 + i], sizeof want[2 + i], "simple: error: run: limit %s", rest[i]);
     assert_int_equal(sd_diags_count(d), 9);

@@ -10,11 +10,12 @@
 
 #include "simple.h"
 
+static long allocations; /* test-only counter: this process runs one test at a time */
+
+#if !TU_ASAN /* AddressSanitizer's allocator cannot be interposed: the tests skip there */
 extern void *__libc_malloc(size_t size);
 extern void *__libc_calloc(size_t n, size_t size);
 extern void *__libc_realloc(void *p, size_t size);
-
-static long allocations; /* test-only counter: this process runs one test at a time */
 
 void *malloc(size_t size)
 {
@@ -33,6 +34,7 @@ void *realloc(void *p, size_t size)
     allocations++;
     return __libc_realloc(p, size);
 }
+#endif
 
 static const char model[] =
     "<xmile xmlns=\"http://docs.oasis-open.org/xmile/ns/XMILE/v1.0\" version=\"1.0\">\n"
@@ -66,6 +68,7 @@ static int note_first_row(void *user, double time, const double *values, int n)
 static void test_step_loop_does_not_allocate(void **state)
 {
     (void)state;
+    tu_skip_asan("malloc cannot be counted under its allocator");
     sd_diags *d = sd_diags_new();
     sd_model *m = NULL;
     assert_int_equal(sd_model_load_buffer(model, strlen(model), "noalloc.xmile", d, &m), SD_OK);
@@ -102,6 +105,7 @@ static void test_step_loop_does_not_allocate(void **state)
 static void test_counter_works(void **state)
 {
     (void)state;
+    tu_skip_asan("malloc cannot be counted under its allocator");
     long before = allocations;
     void *volatile p = malloc(16); /* volatile: the pair must not be optimised away */
     assert_true(allocations == before + 1);

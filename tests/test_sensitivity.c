@@ -253,10 +253,14 @@ static void test_files(void **state)
         return;
     }
     char cmd[4000];
+    /* under AddressSanitizer the ranks do not look for leaks: OpenMPI's own, in components
+     * it unloads before the process ends, cannot be told apart by name (the --jobs runs
+     * above check ours) */
     snprintf(cmd, sizeof cmd,
-             "'%s' -np 2 --oversubscribe --allow-run-as-root '%s' sensitivity '%s' --control "
+             "%s'%s' -np 2 --oversubscribe --allow-run-as-root '%s' sensitivity '%s' --control "
              "'%s' -o '%s/mpi' --jobs 1",
-             mpiexec, cr_binary(), SE_MODEL, control, r->dir);
+             TU_ASAN ? "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" " : "", mpiexec,
+             cr_binary(), SE_MODEL, control, r->dir);
     double timeout = r->timeout;
     r->timeout = 120;
     cr_assert_ran(r, cr_shell(r, cmd));

@@ -31,6 +31,28 @@
         }                                                                                    \
     } while (0)
 
+/* TU_ASAN is 1 in a build with AddressSanitizer (tools/test's second build), whose allocator
+ * cannot be interposed and whose shadow memory does not fit under a small RLIMIT_AS: the tests
+ * that rely on either skip themselves there and say so (tu_skip_asan). */
+#if defined(__SANITIZE_ADDRESS__)
+#define TU_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TU_ASAN 1
+#endif
+#endif
+#ifndef TU_ASAN
+#define TU_ASAN 0
+#endif
+/* Skips the current test under AddressSanitizer, saying why. */
+#define tu_skip_asan(why)                                                                    \
+    do {                                                                                     \
+        if (TU_ASAN) {                                                                       \
+            print_message("skipped under AddressSanitizer: %s\n", (why));                    \
+            skip();                                                                          \
+        }                                                                                    \
+    } while (0)
+
 /* Relative tolerance: |a - e| <= rel * max(|e|, tiny). */
 #define assert_close_rel(actual, expected, rel)                                              \
     do {                                                                                     \
