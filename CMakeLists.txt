@@ -55,7 +55,14 @@ find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+# Vensim's GET XLS and GET DIRECT functions read spreadsheets (engine/sheet.c)
+pkg_check_modules(FREEXL REQUIRED IMPORTED_TARGET freexl)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)
+if(SIMPLE_SHOCK)
+  # the mount design tool's search (mountlib/design.c): COBYLA
+  pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+endif()
 
 find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
 foreach(lib sundials_cvode sundials_kinsol sundials_nvecserial sundials_sunmatrixdense
@@ -90,9 +97,10 @@ file(GLOB ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.c)
 file(GLOB BLOCK_SOURCES CONFIGURE_DEPENDS blocks/*.c)
 add_library(simple_engine_objects OBJECT ${ENGINE_SOURCES} ${BLOCK_SOURCES})
 target_include_directories(simple_engine_objects PRIVATE engine blocks ${SUNDIALS_INCLUDE_DIR})
-target_link_libraries(simple_engine_objects PRIVATE PkgConfig::LIBXML2 PkgConfig::GSL)
-set(SIMPLE_ENGINE_DEPS PkgConfig::LIBXML2 PkgConfig::GSL Threads::Threads ${SUNDIALS_LIBRARIES}
-    ${CMAKE_DL_LIBS} m)
+target_link_libraries(simple_engine_objects PRIVATE PkgConfig::LIBXML2 PkgConfig::GSL
+                      PkgConfig::FREEXL PkgConfig::LIBZIP)
+set(SIMPLE_ENGINE_DEPS PkgConfig::LIBXML2 PkgConfig::GSL PkgConfig::FREEXL PkgConfig::LIBZIP
+    Threads::Threads ${SUNDIALS_LIBRARIES} ${CMAKE_DL_LIBS} m)
 simple_public_library(simple_engine simple_engine_objects engine/simple.h engine)
 target_link_libraries(simple_engine INTERFACE ${SIMPLE_ENGINE_DEPS})
 # The same objects with every symbol visible, for white-box tests only.
@@ -105,9 +113,10 @@ if(SIMPLE_SHOCK)
   file(GLOB SHOCK_SOURCES CONFIGURE_DEPENDS shock/*.c mountlib/*.c)
   add_library(simple_shock_objects OBJECT ${SHOCK_SOURCES})
   target_include_directories(simple_shock_objects PRIVATE shock mountlib)
-  target_link_libraries(simple_shock_objects PRIVATE simple_engine PkgConfig::GSL)
+  target_link_libraries(simple_shock_objects PRIVATE simple_engine PkgConfig::GSL PkgConfig::NLOPT)
   simple_public_library(simple_shock simple_shock_objects shock/shock.h shock)
-  target_link_libraries(simple_shock INTERFACE simple_engine PkgConfig::GSL Threads::Threads m)
+  target_link_libraries(simple_shock INTERFACE simple_engine PkgConfig::GSL PkgConfig::NLOPT
+                        Threads::Threads m)
 endif()
 
 # The studies (sensitivity, batches): many runs of one model over threads and, when OpenMPI or
@@ -265,7 +274,8 @@ if(CMOCKA_FOUND)
   add_library(simple_testsupport STATIC ${TEST_SUPPORT})
   target_include_directories(simple_testsupport PUBLIC tests
                              ${CMAKE_BINARY_DIR}/include/engine)
-  target_link_libraries(simple_testsupport PUBLIC PkgConfig::CMOCKA)
+  # xlsx.c writes the workbooks the spreadsheet tests read
+  target_link_libraries(simple_testsupport PUBLIC PkgConfig::CMOCKA PkgConfig::LIBZIP)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/test_*.c)
   foreach(src ${TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)

@@ -33,6 +33,10 @@ typedef struct {
     ps_node *ast;     /* the tree, NULL when absent or after an error */
     const char *text; /* the text it was parsed from */
     ps_source where;  /* its position in the file */
+    int nover;        /* an element equation written over other dimensions (a Vensim
+                         subrange, xm_element.over): those dimensions, bound to the element */
+    int over_dim[CC_MAXDIMS];
+    int over_idx[CC_MAXDIMS];
 } cc_eq;
 
 typedef struct {
@@ -47,8 +51,8 @@ typedef struct {
     int dims[CC_MAXDIMS];  /* dimensions, outermost first */
     int ndims;
     int nfix;              /* a hidden variable made from one element's equation: that */
-    int fixdim[CC_MAXDIMS]; /* element's dimensions and indices bind the dimension names */
-    int fixidx[CC_MAXDIMS];
+    int fixdim[2 * CC_MAXDIMS]; /* element's dimensions and indices bind the dimension names */
+    int fixidx[2 * CC_MAXDIMS]; /* (and those it was written over, cc_eq.nover) */
     int *deps;             /* variables the equations name (duplicates possible) */
     int ndeps, capdeps;
     int *ideps;            /* variables the <init_eqn> names */
@@ -66,6 +70,11 @@ typedef struct {
     int prev_src;          /* MD_PREVIOUS: the helper whose value it samples */
     int gf_first;          /* first of its graphical functions in the table, or -1 */
     int gf_count;          /* 1 (one for every element) or size (one per element) */
+    unsigned char *gf_plain; /* one table per element: 1 for an element that has none, whose
+                                equation is its value (a data variable's constant elements);
+                                its place in the list holds another element's table */
+    int gf_as[XM_GF_FORWARD + 1]; /* copies of its tables read as another type (Vensim's
+                                     LOOKUP FORWARD ...): first index + 1, 0 until made */
 } cc_var;
 
 typedef struct {
@@ -106,6 +115,7 @@ typedef struct cc {
     int nhidden;          /* counter for hidden names */
     int vensim;           /* the file was converted from Vensim: INT truncates, MOD and MODULO
                              take the truncated remainder, as they did in the original model */
+    int vensim_syntax;    /* the equations are Vensim's own (a .mdl file) */
     double invalid_index; /* value of an out-of-range subscript (0, or NaN by header option) */
     int failed_alloc;     /* an allocation failed */
     int over_limit;       /* a limit was hit (reported): later stages would only add noise */
@@ -129,6 +139,10 @@ int cc_new_var(cc *c, const char *name, const char *canon, md_kind kind);
 int cc_const(cc *c, double x);
 int cc_fn(cc *c, const bk_block *b);
 int cc_add_gf(cc *c, xm_gf *g, int owner);
+/* The builtin an equation's call names: Vensim's own first in a Vensim model. */
+const bk_block *cc_block(const cc *c, const char *canon);
+/* The first of variable var's tables read as type (an xm_gf_type), copies made on demand. */
+int cc_gf_as(cc *c, int var, int type);
 /* Records an error at node n of equation eq (n NULL: at the equation's start; eq NULL: at the
  * variable's element in the file). */
 void cc_error_at(cc *c, int var, const cc_eq *eq, const ps_node *n, const char *fmt, ...)
@@ -149,6 +163,11 @@ int cc_dim_lookup(const cc *c, const char *canon);
 /* Element of dimension dim named canon (also "dim.elem" and, for dimensions given by size,
  * the number), or -1. */
 int cc_elem_lookup(const cc *c, int dim, const char *canon);
+/* Vensim numbers an element by its place in its family, the largest dimension holding it
+ * (the first of equal ones): the 1-based position of element i of dimension dim there. */
+int cc_family_pos(const cc *c, int dim, int i);
+/* Whether dimension a is mapped to b or b to a (maps_to). */
+int cc_dims_mapped(const cc *c, int a, int b);
 /* The index in dimension `to` that element i of dimension `from` corresponds to (same
  * dimension, subrange by element names, or a declared or positional mapping), or -1; *ok is
  * 0 when the two dimensions do not correspond at all. */

@@ -109,18 +109,42 @@ static void cc_collect_array(cc *c, int idx, const xm_var *x)
         q->where.nwide = el->eqn_pos.nwide;
         q->where.col = el->eqn_pos.col;
         q->where.var = c->vars[idx].v.name;
+        for (int k = 0; el->over && k < x->n_dims && k < el->n_over; k++) {
+            char canon[512];
+            int d = cc_dim_lookup(c, ps_canonical_buf(el->over[k], canon, sizeof canon));
+            int ok = 0;
+            int at = d >= 0 && d != v->dims[k] ? cc_dim_map(c, v->dims[k], d, sub[k], &ok) : -1;
+            if (ok && at >= 0 && q->nover < CC_MAXDIMS) {
+                q->over_dim[q->nover] = d;
+                q->over_idx[q->nover++] = at;
+            }
+        }
         if (el->gf) {
             tables[flat] = el->gf;
             ntables++;
         }
     }
     if (ntables > 0) {
-        /* one table per element, contiguous in the table list */
+        /* one table per element, contiguous in the table list; an element of an auxiliary
+         * with an equation and no table is its equation (Vensim's data variables defined in
+         * part by constants): it holds a place in the list, which nothing looks up */
         v = &c->vars[idx];
+        const xm_gf *stand_in = NULL;
+        for (int e = 0; e < size && !stand_in; e++)
+            stand_in = tables[e];
+        int plain = 0;
+        for (int e = 0; e < size; e++)
+            plain += !tables[e] && !x->gf && x->kind == XM_AUX && v->elems[e].text;
+        if (plain)
+            v->gf_plain = ar_alloc(c->a, (size_t)size);
         v->gf_first = c->ngfs;
         v->gf_count = size;
-        for (int e = 0; e < size; e++)
-            cc_add_gf(c, tables[e] ? tables[e] : x->gf, idx);
+        for (int e = 0; e < size; e++) {
+            int is_plain = plain && !tables[e] && !x->gf && v->elems[e].text;
+            if (v->gf_plain)
+                v->gf_plain[e] = (unsigned char)is_plain;
+            cc_add_gf(c, tables[e] ? tables[e] : is_plain ? (xm_gf *)stand_in : x->gf, idx);
+        }
         for (int e = 0; e < size; e++)
             if (!c->gfs[v->gf_first + e]) {
                 cc_error_at(c, idx, NULL, NULL, "element %d has no graphical function", e + 1);
@@ -361,6 +385,7 @@ static void cc_parse_eq(cc *c, int var, cc_eq *q)
                  "equation is '?\?\?' (left by a model conversion that failed)");
         return;
     }
+    q->where.vensim = c->vensim_syntax;
     q->ast = ps_parse(q->text, &q->where, &c->m->limits, c->a, c->d);
     ps_node *a = q->ast;
     if (a && a->kind == PS_UNARY && a->op == PS_NEG && a->args[0]->kind == PS_NUM) {
@@ -586,7 +611,7 @@ static ps_node *cc_lower_node(bk_lower *L, ps_node *n, const cc_lower_env *env)
     const xm_macro *mac = cc_find_macro(env->f, n->name);
     if (mac)
         return cc_expand_macro(L, n, mac, env->f, env->depth);
-    const bk_block *b = bk_find(n->name);
+    const bk_block *b = cc_block(c, n->name);
     if (b && b->check && n->nargs >= b->min_args && n->nargs <= b->max_args)
         b->check(L, n);
     if (!b || !b->lower)
@@ -1030,7 +1055,9 @@ static void cc_publish(cc *c, const int *init_order, int ninit, const int *flow_
 static void cc_read_specs(cc *c, const xm_file *f)
 {
     sd_model *m = c->m;
-    c->vensim = cc_contains_nocase(f->vendor, "ventana") || cc_contains_nocase(f->product, "vensim");
+    c->vensim_syntax = f->vensim_syntax;
+    c->vensim = f->vensim_syntax || cc_contains_nocase(f->vendor, "ventana") ||
+                cc_contains_nocase(f->product, "vensim");
     c->invalid_index = f->invalid_index_nan ? NAN : 0.0;
     m->path = ar_strdup(&m->arena, f->path);
     m->name = f->name ? ar_strdup(&m->arena, f->name) : NULL;

@@ -7,7 +7,9 @@
 #include <string.h>
 
 #include "diag.h"
+#include "mdl.h"
 #include "parser.h"
+#include "xmile_write.h"
 
 /* The file and the equation trees live in a scratch arena, freed once the model is compiled:
  * a loaded model holds only what a run and `simple info` need. */
@@ -28,12 +30,35 @@ static int md_finish_load(sd_model *m, int rc, xm_file *f, ar_arena *scratch, sd
     return SD_OK;
 }
 
+/* Reads the file at path, or the len bytes at buf (named path in its diagnostics) when buf is
+ * not NULL: Vensim's .mdl by the file's name, or for a buffer by its first character, else
+ * XMILE. */
+static int md_read(const char *path, const char *buf, size_t len, const mdl_options *o,
+                   const sd_limits *lim, ar_arena *a, sd_diags *d, xm_file **f)
+{
+    int vensim = buf ? mdl_looks_like_vensim(buf, len) : mdl_is_mdl_path(path);
+    if (vensim)
+        return buf ? mdl_read_buffer(buf, len, path, o, a, d, f)
+                   : mdl_read_file(path, o, a, d, f);
+    return buf ? xm_read_buffer(buf, len, path, lim, a, d, f)
+               : xm_read_file(path, lim, a, d, f);
+}
+
 /* Reads the model from the file at path, or from the len bytes at buf (named path in its
  * diagnostics) when buf is not NULL, and compiles it; the load's diagnostics sorted by position. */
-static int md_load(const char *path, const char *buf, size_t len, const sd_limits *lim,
-                   sd_diags *d, sd_model **out)
+static int md_load(const char *path, const char *buf, size_t len, const mdl_options *o,
+                   const sd_limits *lim, sd_diags *d, sd_model **out)
 {
     *out = NULL;
+    if (!d) {
+        /* the stages stop on errors they count in d: without one, count them here */
+        sd_diags *own = sd_diags_new();
+        if (!own)
+            return SD_ENOMEM;
+        int rc = md_load(path, buf, len, o, lim, own, out);
+        sd_diags_free(own);
+        return rc;
+    }
     int first = sd_diags_count(d);
     sd_model *m = calloc(1, sizeof *m);
     if (!m)
@@ -46,8 +71,7 @@ static int md_load(const char *path, const char *buf, size_t len, const sd_limit
     ar_arena scratch;
     ar_init(&scratch);
     xm_file *f = NULL;
-    int rc = buf ? xm_read_buffer(buf, len, path, &m->limits, &scratch, d, &f)
-                 : xm_read_file(path, &m->limits, &scratch, d, &f);
+    int rc = md_read(path, buf, len, o, &m->limits, &scratch, d, &f);
     rc = md_finish_load(m, rc, f, &scratch, d, out);
     if (d)
         dg_sort_from(d, first);
@@ -56,24 +80,72 @@ static int md_load(const char *path, const char *buf, size_t len, const sd_limit
 
 int sd_model_load(const char *path, sd_diags *d, sd_model **out)
 {
-    return md_load(path, NULL, 0, NULL, d, out);
+    return md_load(path, NULL, 0, NULL, NULL, d, out);
+}
+
+int sd_model_load_data(const char *path, const char *const *data, int ndata, sd_diags *d,
+                       sd_model **out)
+{
+    return sd_model_load_data_limited(path, data, ndata, NULL, d, out);
+}
+
+int sd_model_load_data_limited(const char *path, const char *const *data, int ndata,
+                               const sd_limits *l, sd_diags *d, sd_model **out)
+{
+    mdl_options o = {data, ndata};
+    return md_load(path, NULL, 0, &o, l, d, out);
 }
 
 int sd_model_load_buffer(const char *buf, size_t len, const char *name, sd_diags *d,
                          sd_model **out)
 {
-    return md_load(name, buf ? buf : "", buf ? len : 0, NULL, d, out);
+    return md_load(name, buf ? buf : "", buf ? len : 0, NULL, NULL, d, out);
+}
+
+int sd_model_convert(const char *path, FILE *out, sd_diags *d)
+{
+    if (!d) {
+        sd_diags *own = sd_diags_new();
+        int rc = own ? sd_model_convert(path, out, own) : SD_ENOMEM;
+        sd_diags_free(own);
+        return rc;
+    }
+    int first = sd_diags_count(d);
+    ar_arena scratch;
+    ar_init(&scratch);
+    xm_file *f = NULL;
+    int rc = md_read(path, NULL, 0, NULL, NULL, &scratch, d, &f);
+    if (rc == SD_OK || (rc == SD_EMODEL && f && f->n_models > 0)) {
+        /* compiled for its errors only: a file that would not load is not written */
+        sd_model *m = calloc(1, sizeof *m);
+        if (!m) {
+            rc = SD_ENOMEM;
+        } else {
+            ar_init(&m->arena);
+            int crc = md_compile(m, f, &scratch, d);
+            if (rc == SD_OK)
+                rc = crc;
+            ar_free(&m->arena);
+            free(m);
+        }
+    }
+    if (rc == SD_OK)
+        rc = xw_write(f, out, d);
+    ar_free(&scratch);
+    if (d)
+        dg_sort_from(d, first);
+    return rc;
 }
 
 int sd_model_load_limited(const char *path, const sd_limits *l, sd_diags *d, sd_model **out)
 {
-    return md_load(path, NULL, 0, l, d, out);
+    return md_load(path, NULL, 0, NULL, l, d, out);
 }
 
 int sd_model_load_buffer_limited(const char *buf, size_t len, const char *name,
                                  const sd_limits *l, sd_diags *d, sd_model **out)
 {
-    return md_load(name, buf ? buf : "", buf ? len : 0, l, d, out);
+    return md_load(name, buf ? buf : "", buf ? len : 0, NULL, l, d, out);
 }
 
 const sd_limits *sd_model_limits(const sd_model *m) { return &m->limits; }

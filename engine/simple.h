@@ -153,6 +153,39 @@ int sd_table_close(sd_table *t, int keep, sd_diags *d);
 /* The shortest decimal text (at most 17 digits) that reads back as exactly x; -0 as 0. */
 void sd_format_double(char *buf, size_t size, double x);
 
+/* ---- search bounds: the parameter lines of Vensim's optimization control files ---- */
+/* "MIN <= NAME <= MAX" or "MIN <= NAME = INITIAL <= MAX", then optionally "| ..." (Vensim's
+ * tolerance), as Vensim writes the constants an optimization searches (.voc files); what the
+ * design tool's --bounds files hold, and what calibration reads (engine/bounds.c). A bound is a
+ * number or the name of a model constant. Nothing here knows what a name means. */
+typedef struct {
+    char *name;                /* the constant as written, trimmed: "mount position[m1, z]" */
+    double min, max;           /* the bounds; NaN where a bound is a constant's name */
+    char *min_name, *max_name; /* that name, else NULL */
+    double initial;            /* the starting value after '=', NaN when not given */
+    char *tolerance;           /* the text after '|', trimmed, or NULL */
+    int line;                  /* the line it was read from */
+} sd_bound;
+/* Parses one line (no newline) into *out (its strings malloc'd: sd_bound_clear). SD_OK, or
+ * SD_EMODEL with FILE:LINE:COLUMN messages in d (file and line say where the text is from);
+ * SD_ENOMEM. A lower bound above the upper one, or a starting value outside them, is refused. */
+int sd_bound_parse(const char *text, const char *file, int line, sd_bound *out, sd_diags *d);
+void sd_bound_clear(sd_bound *b);
+
+/* A file of such lines: blank lines and comments in braces {...} (across lines too) are
+ * skipped; a line starting with ':' is one of Vensim's options (":OPTIMIZER=Powell"), kept as
+ * written without its colon. */
+typedef struct {
+    sd_bound *b;    /* n, in file order */
+    int n;
+    char **options; /* noptions option lines */
+    int noptions;
+} sd_bounds;
+/* Reads path through sd_read_file; NULL with every bad line reported in d. The caller frees the
+ * result with sd_bounds_free. */
+sd_bounds *sd_bounds_read(const char *path, sd_diags *d);
+void sd_bounds_free(sd_bounds *b);
+
 /* ---- the sidecar of a results table (sidecar.c) ---- */
 /* Beside a results file FILE, FILE.meta says what the table cannot: the model and the run's
  * settings, each column's units, the values of the variables left out that never changed, so
@@ -254,7 +287,21 @@ int sd_model_load_buffer_limited(const char *buf, size_t len, const char *name,
                                  const sd_limits *l, sd_diags *d, sd_model **out);
 /* The limits m was loaded under. */
 const sd_limits *sd_model_limits(const sd_model *m);
+/* sd_model_load with data files for a Vensim model's data variables that have no equation (as
+ * the datasets a Vensim run loads): runs or tables, tab or comma separated, the variables'
+ * names ("x", "x[a,b]") along the first row and the times down the first column (or the other
+ * way round); each variable's values come from the first of the ndata files that has them. */
+int sd_model_load_data(const char *path, const char *const *data, int ndata, sd_diags *d,
+                       sd_model **out);
+/* sd_model_load_data under the limits l (NULL: the defaults), as sd_model_load_limited. */
+int sd_model_load_data_limited(const char *path, const char *const *data, int ndata,
+                               const sd_limits *l, sd_diags *d, sd_model **out);
 void sd_model_free(sd_model *m);
+/* Reads the model at path (XMILE, or Vensim's .mdl) and writes it to out as XMILE that
+ * sd_model_load reads back to the same model, with the same results to the last bit (simple
+ * convert). The model is compiled first: one with errors is not written, and SD_EMODEL
+ * returns with the reasons in d. SD_EIO when a file cannot be read or written. */
+int sd_model_convert(const char *path, FILE *out, sd_diags *d);
 
 /* Replaces the points of graphical function `name` (before any sd_sim is created from m).
  * x must be strictly increasing. Returns SD_EMODEL with a diagnostic when name is not a
@@ -266,7 +313,9 @@ int sd_model_replace_gf(sd_model *m, const char *name, const double *x, const do
  * gets a new equation, or its graphical function new points. */
 typedef struct {
     const char *var;       /* the <aux> or <gf>, any spelling of its name */
-    const char *subscript; /* the element's subscript ("base, roll": blanks and case do not count) */
+    const char *subscript; /* the element's subscript ("base, roll": blanks and case do not count);
+                              NULL: the variable's own <eqn> (a scalar, or an array with one
+                              equation for every element) */
     const char *eqn;       /* the element's new <eqn> text, or NULL */
     const double *x, *y;   /* its <gf>'s new points (an <xscale> gives way to <xpts>), n each */
     int n;                 /* 0: the points are left alone */

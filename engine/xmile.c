@@ -682,6 +682,21 @@ static xm_gf *read_gf(xm_reader *r, xmlNode *g, const char *var)
     const char *discrete = attr(r, g, "discrete"); /* older files: discrete="true" */
     if (discrete && strcasecmp(trim((char *)discrete), "true") == 0)
         gf->type = XM_GF_DISCRETE;
+    /* simple:type: Vensim's tables that XMILE has no type for (simple convert writes them) */
+    for (xmlAttr *a = g->properties; a; a = a->next) {
+        const char *name = (const char *)a->name, *colon = strrchr(name, ':');
+        int simple = a->ns ? a->ns->href && strstr((const char *)a->ns->href, "simple")
+                           : colon && strncmp(name, "simple:", 7) == 0;
+        if (!simple || strcmp(colon && !a->ns ? colon + 1 : name, "type") != 0)
+            continue;
+        const char *stype = take(r, xmlNodeGetContent((xmlNode *)a));
+        if (strcasecmp(stype, "forward") == 0)
+            gf->type = XM_GF_FORWARD;
+        else if (strcasecmp(stype, "raw") == 0)
+            gf->type = XM_GF_RAW;
+        else
+            error(r, gf->pos, var, "unknown simple:type '%.40s' of a graphical function", stype);
+    }
 
     xmlNode *xscale = NULL, *xpts = NULL, *ypts = NULL;
     for (xmlNode *c = first(g); c; c = next(c)) {
@@ -785,6 +800,24 @@ static int read_element(xm_reader *r, xmlNode *n, const char *var, xm_element *e
     if (!e->subscript) {
         error(r, elem_pos(r, n), var, "<element> without a subscript attribute");
         return -1;
+    }
+    /* simple:over="sub1, b": the dimensions a Vensim equation was written over (simple
+     * convert), one name per subscript */
+    const char *over = attr_any_ns(r, n, "over");
+    if (over) {
+        int k = 1;
+        for (const char *p = over; *p; p++)
+            k += *p == ',';
+        e->over = alloc(r, (size_t)k, sizeof *e->over);
+        char *copy = need(r, ar_strdup(r->a, over));
+        for (int i = 0; i < k; i++) {
+            char *comma = strchr(copy, ',');
+            if (comma)
+                *comma = '\0';
+            e->over[i] = trim(copy);
+            copy = comma ? comma + 1 : copy + strlen(copy);
+        }
+        e->n_over = k;
     }
     for (xmlNode *c = first(n); c; c = next(c)) {
         if (is(c, "eqn")) {
@@ -1250,6 +1283,46 @@ static void on_doctype(void *ctx, const xmlChar *name, const xmlChar *ext_id, co
     xmlStopParser(c);
 }
 
+/* libxml2 under the reader's one XML policy: a parser context of this reader's own, whose
+ * errors are its diagnostics; a DOCTYPE refused when met (and after, if one slipped through), so
+ * no entity is declared, let alone substituted; no network; the bytes taken as UTF-8. NULL
+ * with *rc = SD_ENOMEM when no context could be had; else the tree or NULL, *wellformed
+ * libxml2's verdict (the caller decides what is an error). */
+static xmlDocPtr parse_policy(xm_reader *r, int *rc, int *wellformed)
+{
+    *wellformed = 0;
+    /* libxml2 2.9 sets up its global tables on first use without a lock, so two threads
+     * reading their first models at once would race: initialise exactly once. */
+    pthread_once(&xm_libxml_once, xmlInitParser);
+    xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
+    if (!ctxt) {
+        *rc = SD_ENOMEM;
+        return NULL;
+    }
+    ctxt->_private = r;
+    ctxt->sax->serror = on_xml_error; /* ctxt->sax is this context's own copy */
+    ctxt->sax->internalSubset = on_doctype;
+    ctxt->sax->externalSubset = NULL;
+    /* no XML_PARSE_NOENT (entities stay unexpanded), no DTD options; IGNORE_ENC because the
+     * bytes were checked to be UTF-8, so no conversion can start */
+    int options = XML_PARSE_NONET | XML_PARSE_BIG_LINES | XML_PARSE_IGNORE_ENC;
+    /* libxml2 stops at 256 levels unless told XML_PARSE_HUGE (then 2048, the ceiling of
+     * xml-depth); the scan has held a model to the limit already (a sheet, without limits,
+     * keeps libxml2's 256) */
+    if (r->lim && lm_get(r->lim, SD_LIMIT_XML_DEPTH) > 256)
+        options |= XML_PARSE_HUGE;
+    xmlDocPtr doc = xmlCtxtReadMemory(ctxt, r->buf, (int)r->len, r->name, NULL, options);
+    *wellformed = ctxt->wellFormed;
+    xmlFreeParserCtxt(ctxt);
+    if (r->nxmlwarn > XM_MAX_XML_WARNINGS)
+        warning(r, at(0, 0), NULL, "%d more XML warnings not shown",
+                r->nxmlwarn - XM_MAX_XML_WARNINGS);
+    if (doc && (doc->intSubset || doc->extSubset) && !r->doctype)
+        error(r, at(0, 0), NULL,
+              "DOCTYPE declarations are not allowed (entities could read local files)");
+    return doc;
+}
+
 /* The file parsed under the reader's one XML policy: UTF-8 only, a DOCTYPE refused before and
  * during the parse (so no entity is declared, let alone substituted), no network, libxml2's
  * messages as this reader's diagnostics; the elements numbered by the raw scan for exact
@@ -1267,34 +1340,10 @@ static xmlDocPtr parse_doc(xm_reader *r, int *rc)
     if (*rc != SD_OK)
         return NULL;
 
-    /* libxml2 2.9 sets up its global tables on first use without a lock, so two threads
-     * reading their first models at once would race: initialise exactly once. */
-    pthread_once(&xm_libxml_once, xmlInitParser);
-    xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
-    if (!ctxt) {
-        *rc = SD_ENOMEM;
+    int wellformed;
+    xmlDocPtr doc = parse_policy(r, rc, &wellformed);
+    if (!doc && *rc == SD_ENOMEM)
         return NULL;
-    }
-    ctxt->_private = r;
-    ctxt->sax->serror = on_xml_error; /* ctxt->sax is this context's own copy */
-    ctxt->sax->internalSubset = on_doctype;
-    ctxt->sax->externalSubset = NULL;
-    /* no XML_PARSE_NOENT (entities stay unexpanded), no DTD options; IGNORE_ENC because the
-     * bytes were checked to be UTF-8, so no conversion can start */
-    int options = XML_PARSE_NONET | XML_PARSE_BIG_LINES | XML_PARSE_IGNORE_ENC;
-    /* libxml2 stops at 256 levels unless told XML_PARSE_HUGE (then 2048, the ceiling of
-     * xml-depth); the scan has held the file to the limit already */
-    if (lm_get(r->lim, SD_LIMIT_XML_DEPTH) > 256)
-        options |= XML_PARSE_HUGE;
-    xmlDocPtr doc = xmlCtxtReadMemory(ctxt, r->buf, (int)r->len, r->name, NULL, options);
-    int wellformed = ctxt->wellFormed;
-    xmlFreeParserCtxt(ctxt);
-    if (r->nxmlwarn > XM_MAX_XML_WARNINGS)
-        warning(r, at(0, 0), NULL, "%d more XML warnings not shown",
-                r->nxmlwarn - XM_MAX_XML_WARNINGS);
-    if (doc && (doc->intSubset || doc->extSubset) && !r->doctype)
-        error(r, at(0, 0), NULL,
-              "DOCTYPE declarations are not allowed (entities could read local files)");
     xmlNode *root = doc ? xmlDocGetRootElement(doc) : NULL;
     if (!doc || !wellformed || !root || r->nerr) {
         if (r->nerr == 0)
@@ -1327,6 +1376,38 @@ static int read_doc(xm_reader *r, xm_file **out)
     xmlFreeDoc(doc);
     *out = f; /* even after errors: the compiler can still report the model's own */
     return r->nerr ? SD_EMODEL : SD_OK;
+}
+
+struct _xmlDoc *xm_parse_xml(const char *buf, size_t len, const char *name, sd_diags *d,
+                             int *rc)
+{
+    xm_reader r;
+    memset(&r, 0, sizeof r);
+    r.buf = buf;
+    r.len = len;
+    r.name = name;
+    r.d = d;
+    *rc = SD_OK;
+    if (len > INT32_MAX) {
+        error(&r, at(0, 0), NULL, "file too large (%zu bytes)", len);
+        *rc = SD_EMODEL;
+        return NULL;
+    }
+    *rc = check_utf8(&r);
+    if (*rc != SD_OK)
+        return NULL;
+    int wellformed;
+    xmlDocPtr doc = parse_policy(&r, rc, &wellformed);
+    if (*rc == SD_ENOMEM)
+        return NULL;
+    if (!doc || !wellformed || !xmlDocGetRootElement(doc) || r.nerr) {
+        if (r.nerr == 0)
+            error(&r, at(0, 0), NULL, "not well-formed XML");
+        xmlFreeDoc(doc);
+        *rc = SD_EMODEL;
+        return NULL;
+    }
+    return doc;
 }
 
 int xm_read_buffer(const char *buf, size_t len, const char *name, const sd_limits *lim,
@@ -1454,6 +1535,23 @@ static int xe_apply(xm_reader *r, xmlDoc *doc, const sd_xmile_change *c, const c
         return -1;
     }
     xmlNode *e = NULL;
+    if (!c->subscript) { /* the variable's own equation: one for all its elements */
+        if (xe_child(v, "element")) {
+            error(r, at(elem_pos(r, v).line, 0), NULL,
+                  "%s%s'%s' has one equation per element: name the element", who, sep, c->var);
+            return -1;
+        }
+        if (c->n > 0 || !c->eqn) {
+            error(r, at(elem_pos(r, v).line, 0), NULL, "%s%s'%s': only an equation can be given "
+                  "without a subscript", who, sep, c->var);
+            return -1;
+        }
+        if (xe_set_child(v, "eqn", c->eqn) != 0) {
+            error(r, at(0, 0), NULL, "%s%sout of memory", who, sep);
+            return -1;
+        }
+        return 0;
+    }
     for (xmlNode *k = v->children; k && !e; k = k->next) {
         if (k->type != XML_ELEMENT_NODE || strcmp((const char *)k->name, "element") != 0)
             continue;

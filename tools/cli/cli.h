@@ -20,12 +20,14 @@ int cmd_run(int argc, char **argv);
 int cmd_check(int argc, char **argv);
 int cmd_info(int argc, char **argv);
 int cmd_modes(int argc, char **argv);
+int cmd_convert(int argc, char **argv);
 #ifdef SIMPLE_SHOCK
 int cmd_stiffness(int argc, char **argv);
 int cmd_transmissibility(int argc, char **argv);
 int cmd_srs(int argc, char **argv);
 int cmd_input(int argc, char **argv);
 int cmd_mounts(int argc, char **argv);
+int cmd_design(int argc, char **argv);
 #endif
 #ifdef SIMPLE_STUDIES
 int cmd_sensitivity(int argc, char **argv);
@@ -129,6 +131,9 @@ sd_diags *cli_start(const cli_cmd *c, int argc, char **argv, int *early);
 /* Loads a model under $SIMPLE_LIMITS and limits (cli_limits), its diagnostics in d. NULL on
  * failure, never without a diagnostic. */
 sd_model *cli_load(const char *path, const sd_limits *limits, sd_diags *d);
+/* The same with --data files for a Vensim model's data variables (sd_model_load_data). */
+sd_model *cli_load_data(const char *path, const cli_strings *data, const sd_limits *limits,
+                        sd_diags *d);
 /* The limits a subcommand loads under: $SIMPLE_LIMITS ("NAME=N,NAME=N", commas or blanks
  * between), then those of --limit (given, whose nonzero entries win), into *out. 0, or -1
  * with the reasons in d. */

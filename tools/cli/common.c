@@ -53,12 +53,19 @@ int cli_print_limits(const sd_limits *given, FILE *out, sd_diags *d)
 
 sd_model *cli_load(const char *path, const sd_limits *limits, sd_diags *d)
 {
+    return cli_load_data(path, NULL, limits, d);
+}
+
+sd_model *cli_load_data(const char *path, const cli_strings *data, const sd_limits *limits,
+                        sd_diags *d)
+{
     sd_model *m = NULL;
     int before = sd_diags_count(d);
     sd_limits l;
     if (cli_limits(limits, &l, d) != 0)
         return NULL;
-    int rc = sd_model_load_limited(path, &l, d, &m);
+    int rc = data && data->n ? sd_model_load_data_limited(path, data->v, data->n, &l, d, &m)
+                             : sd_model_load_limited(path, &l, d, &m);
     /* A failure must never be silent (out of memory, say, comes without a diagnostic). */
     if (!m && sd_diags_count(d) == before)
         sd_diags_add(d, path, 0, 0, "%s",
