@@ -83,20 +83,32 @@ int sd_read_file(const char *path, char **text, size_t *len, sd_diags *d);
  * byte, which would end every C string there and silently drop the rest. */
 int sd_read_text(const char *path, char **text, size_t *len, sd_diags *d);
 
-/* A file written whole or not at all: the stream goes to a temporary file beside path, renamed
- * over path by sd_outfile_close(o, 1, d) once everything is written, removed when keep is 0
- * (a failed or interrupted program leaves no half file). An existing path that is not a
- * regular file (a folder, a symbolic link, a device or pipe) is never replaced: sd_outfile_open
- * refuses it, and an empty path, before anything is written (NULL with the reason in d), and
- * sd_outfile_close checks again before the rename. */
+/* A file written whole or not at all: the stream goes to a temporary file beside path (an
+ * unnamed one, O_TMPFILE, where the file system allows: a killed process leaves nothing; else
+ * PATH.tmp-PID-XXXXXX, removed by a later open once PID has died), put in place of path by
+ * sd_outfile_close(o, 1, d) once everything is written, removed when keep is 0 (a failed or
+ * interrupted program leaves no half file). Only a regular file (or an absent one) is replaced
+ * that way: "-", /dev/stdout, /dev/stderr and /dev/fd/N are those descriptors, and a pipe or a
+ * character device (/dev/null, a terminal) or a link to one is opened and written through.
+ * Refused by sd_outfile_open before anything is written (NULL with the reason in d): an empty
+ * path, a folder, a link to a regular file or to nothing, a block device, a socket;
+ * sd_outfile_close checks a replaced target again before putting the file in place. */
 typedef struct sd_outfile sd_outfile;
-/* 0 when path may be written (it is absent or a regular file), else -1 with the reason in d,
- * as sd_outfile_open would say it: for refusing before a long computation, not after it. */
+/* 0 when path may be written, else -1 with the reason in d, as sd_outfile_open would say it:
+ * for refusing before a long computation, not after it. */
 int sd_outfile_check(const char *path, sd_diags *d);
+/* 1 when the output path becomes a regular file (it is absent or one), 0 when it is written
+ * through or refused: whether files beside it (a sidecar) have a place. */
+int sd_outfile_is_file(const char *path);
 sd_outfile *sd_outfile_open(const char *path, sd_diags *d);
 FILE *sd_outfile_stream(const sd_outfile *o);
-/* Closes and frees o. SD_OK, or SD_EIO (in d) when a write or the rename failed. */
+/* Closes and frees o. SD_OK, or SD_EIO (in d) when a write or putting the file in place
+ * failed. What was written through (standard output, a pipe) cannot be taken back. */
 int sd_outfile_close(sd_outfile *o, int keep, sd_diags *d);
+/* -1 with "OUT: error: is the input IN: refused" in d when the output out is the existing
+ * regular file in (the same file by any name), else 0: a program refuses to write over what
+ * it reads before it starts. */
+int sd_outfile_same_file(const char *out, const char *in, sd_diags *d);
 /* The len bytes at data as the file path, through sd_outfile. SD_OK or SD_EIO. */
 int sd_write_file(const char *path, const void *data, size_t len, sd_diags *d);
 

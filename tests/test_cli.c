@@ -867,7 +867,8 @@ static void test_run_interrupted(void **state)
     assert_true(pid >= 0);
     struct timespec wait = {0, 300000000};
     nanosleep(&wait, NULL);
-    /* By now the run is writing its temporary file beside the output. */
+    /* By now the run is writing its temporary file: unnamed (O_TMPFILE), or beside the
+     * output where the file system has no unnamed files. */
     char *during = cr_list(s->out);
     kill(pid, SIGINT);
     s->run->timeout = 5;
@@ -882,7 +883,7 @@ static void test_run_interrupted(void **state)
         print_error("stderr: %s", p->err);
         fail();
     }
-    if (!starts_with(during, "long.csv.tmp"))
+    if (*during && !starts_with(during, "long.csv.tmp"))
         print_message("note: no temporary file seen after 0.3 s (%s)\n", during);
     assert_out_holds(s, "");
     free(during);
@@ -943,6 +944,80 @@ static void test_run_unwritable_output(void **state)
     assert_out_holds(s, "");
 }
 
+/* Outputs (issue 17): `-o -` is standard output, the summary going to standard error; /dev/null
+ * and a pipe are written through and stay what they are (they were replaced by a regular
+ * file); no sidecar beside them; an output that is the model, by its name or through a link,
+ * is refused and the model left whole; a folder output refuses `-o -`. */
+static void test_run_outputs(void **state)
+{
+    scratch *s = *state;
+    RUN(s, "run", TEACUP, "-o", "-", "--vars", "Teacup Temperature");
+    cr_expect(s->run, 0, NULL);
+    assert_true(starts_with(s->run->out, "time,Teacup Temperature\n0,180\n"));
+    assert_non_null(strstr(s->run->err, "teacup.xmile: 241 rows of 1 variables"));
+    assert_null(strstr(s->run->out, "rows of")); /* the summary is not in the results */
+    RUN(s, "run", TEACUP, "-o", "/dev/stdout", "--vars", "Teacup Temperature");
+    cr_expect(s->run, 0, NULL);
+    assert_true(starts_with(s->run->out, "time,Teacup Temperature\n0,180\n"));
+
+    RUN(s, "run", TEACUP, "-o", "/dev/null");
+    cr_expect(s->run, 0, NULL);
+    struct stat st;
+    assert_int_equal(stat("/dev/null", &st), 0);
+    assert_true(S_ISCHR(st.st_mode));
+    assert_int_equal(stat("/dev/null.meta", &st), -1);
+
+    /* a pipe read by a shell's cat: the results arrive whole, the pipe stays a pipe */
+    char cmd[3000], fifo[700], got[700];
+    snprintf(fifo, sizeof fifo, "%s/pipe", s->out);
+    snprintf(got, sizeof got, "%s/got.csv", s->run->dir);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    snprintf(cmd, sizeof cmd, "cat '%s' > '%s' & '%s' run '%s' -o '%s' --vars 'Teacup "
+             "Temperature'; wait",
+             fifo, got, SIMPLE_BINARY, TEACUP, fifo);
+    cr_assert_ran(s->run, cr_shell(s->run, cmd));
+    cr_expect(s->run, 0, NULL);
+    char *text = cr_slurp(got);
+    assert_non_null(text);
+    assert_true(starts_with(text, "time,Teacup Temperature\n0,180\n"));
+    assert_int_equal(strlen(text), strlen(strstr(text, "time")));
+    free(text);
+    assert_int_equal(lstat(fifo, &st), 0);
+    assert_true(S_ISFIFO(st.st_mode));
+    unlink(got);
+    assert_out_holds(s, "pipe\n");
+    unlink(fifo);
+
+    /* the model as its own output, by name and through a link: refused, the model intact */
+    char model[700], link[700];
+    snprintf(model, sizeof model, "%s/teacup.xmile", s->out);
+    snprintf(link, sizeof link, "%s/alias.xmile", s->out);
+    char *orig = cr_slurp(SIMPLE_SOURCE_DIR "/" TEACUP);
+    assert_non_null(orig);
+    cr_put(model, orig);
+    assert_int_equal(symlink("teacup.xmile", link), 0);
+    char want[2000];
+    RUN(s, "run", model, "-o", model);
+    snprintf(want, sizeof want,
+             "%s: error: the output is the input %s: refused (it would be overwritten)\n", model,
+             model);
+    cr_expect(s->run, 2, want);
+    RUN(s, "run", link, "-o", model);
+    snprintf(want, sizeof want,
+             "%s: error: the output is the input %s: refused (it would be overwritten)\n", model,
+             link);
+    cr_expect(s->run, 2, want);
+    text = cr_slurp(model);
+    assert_string_equal(text, orig);
+    free(text);
+    free(orig);
+    assert_out_holds(s, "alias.xmile\nteacup.xmile\n");
+
+    RUN(s, "batch", TEACUP, "--cases", "x.csv", "-o", "-");
+    cr_expect(s->run, 2, "simple: error: batch: -o names a folder here; - (standard output) is "
+                         "for one file\n");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -950,6 +1025,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_usage_errors, setup, teardown),
         cmocka_unit_test_setup_teardown(test_run_teacup_euler, setup, teardown),
         cmocka_unit_test_setup_teardown(test_run_default_output, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_run_outputs, setup, teardown),
         cmocka_unit_test_setup_teardown(test_default_output_rule, setup, teardown),
         cmocka_unit_test_setup_teardown(test_run_tab_separated, setup, teardown),
         cmocka_unit_test_setup_teardown(test_run_vars, setup, teardown),

@@ -70,7 +70,8 @@ int cmd_convert(int argc, char **argv)
         goto out;
     }
     rc = cv_write(&a, d);
-    if (rc == SD_OK && strcmp(a.out, "-") != 0)
+    /* said for a file only: standard output (main.c's /dev/fd/N for -) holds the model */
+    if (rc == SD_OK && sd_outfile_is_file(a.out))
         fprintf(stderr, "%s -> %s\n", a.model, a.out);
 out:
     sd_diags_print(d, stderr);

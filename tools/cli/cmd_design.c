@@ -128,18 +128,9 @@ static int dc_symmetric(const char *text, unsigned *bits, sd_diags *d)
     return 0;
 }
 
-/* Refuses an output that exists and is not a regular file (a folder, a link, a device, a pipe):
- * it would be replaced. */
-static int dc_output_ok(const char *out, sd_diags *d)
-{
-    struct stat st;
-    if (lstat(out, &st) == 0 && !S_ISREG(st.st_mode)) {
-        sd_diags_add(d, out, 0, 0, "the output %s, not a regular file: refused",
-                     S_ISDIR(st.st_mode) ? "is a folder" : "exists");
-        return -1;
-    }
-    return 0;
-}
+/* Refuses an output that cannot be written (a folder, a link to a file), before any work: the
+ * one output policy of sd_outfile (a pipe or a device is written through). */
+static int dc_output_ok(const char *out, sd_diags *d) { return sd_outfile_check(out, d); }
 
 /* ---- printing ---- */
 

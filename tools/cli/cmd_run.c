@@ -153,7 +153,8 @@ static int write_row(void *user, double time, const double *values, int n)
 {
     run_sink *k = user;
     sd_table_row(k->table, time, values, k->pick, k->pick ? k->npick : n);
-    sd_sidecar_row(k->meta, values);
+    if (k->meta)
+        sd_sidecar_row(k->meta, values);
     k->rows++;
     k->last_time = time;
     return cli_interrupted();
@@ -280,7 +281,7 @@ static int run_write(sd_sim *s, const sd_model *m, const char *model, const char
         rc = SD_ERUN;
     }
     int crc = sd_table_close(table, rc == SD_OK, d);
-    if (rc == SD_OK && crc == SD_OK)
+    if (rc == SD_OK && crc == SD_OK && meta)
         crc = sd_sidecar_write(meta, out, d);
     return cli_status(rc != SD_OK ? rc : crc);
 }
@@ -321,7 +322,17 @@ int cmd_run(int argc, char **argv)
     /* refused before the run, not after it: a results file, sidecar or plot folder that
      * cannot be written */
     struct stat st;
-    if (sd_outfile_check(out, d) != 0 || sd_outfile_check(meta_path, d) != 0 ||
+    /* a pipe, a device or standard output has no beside for a sidecar, nor a file to plot */
+    int beside = sd_outfile_is_file(out);
+    if (!beside) {
+        sd_sidecar_free(meta);
+        meta = NULL;
+    }
+    if (!beside && a.plot && sd_outfile_check(out, NULL) == 0) {
+        sd_diags_add(d, out, 0, 0, "--plot reads the results file, and this output is not one");
+        goto done;
+    }
+    if (sd_outfile_check(out, d) != 0 || (beside && sd_outfile_check(meta_path, d) != 0) ||
         sd_sim_check_output(s, pick ? npick : sd_model_var_count(m), out, d) != SD_OK)
         goto done;
     if (a.plot && stat(a.plot, &st) == 0 && !S_ISDIR(st.st_mode)) {
