@@ -35,6 +35,43 @@ void sd_diags_print(const sd_diags *d, FILE *out)
 }
 
 /* kind: 0 error, 1 warning, 2 note */
+/* A control character of the message (ESC and the other C0 codes but newline and tab, DEL,
+ * and the C1 codes U+0080 to U+009F) as \xHH: a message quotes names and cells of the
+ * files it is about, and a garbage file must not drive the user's terminal. *text replaced
+ * (freed) when it had any; 0, or -1 when out of memory (then *text is freed and NULL). */
+static int dg_escape(char **text)
+{
+    size_t extra = 0;
+    const unsigned char *p;
+    for (p = (const unsigned char *)*text; *p; p++)
+        if ((*p < 0x20 && *p != '\n' && *p != '\t') || *p == 0x7f ||
+            (*p == 0xc2 && p[1] >= 0x80 && p[1] <= 0x9f))
+            extra += 4;
+    if (!extra)
+        return 0;
+    size_t len = strlen(*text);
+    char *out = malloc(len + extra + 1), *o = out;
+    if (!out) {
+        free(*text);
+        *text = NULL;
+        return -1;
+    }
+    for (p = (const unsigned char *)*text; *p; p++) {
+        if ((*p < 0x20 && *p != '\n' && *p != '\t') || *p == 0x7f) {
+            o += sprintf(o, "\\x%02x", *p);
+        } else if (*p == 0xc2 && p[1] >= 0x80 && p[1] <= 0x9f) {
+            o += sprintf(o, "\\x%02x", p[1]); /* the C1 code itself, as a byte */
+            p++;
+        } else {
+            *o++ = (char)*p;
+        }
+    }
+    *o = '\0';
+    free(*text);
+    *text = out;
+    return 0;
+}
+
 static void dg_record(sd_diags *d, int kind, const char *file, int line, int col,
                       const char *var, const char *fmt, va_list ap)
 {
@@ -59,6 +96,8 @@ static void dg_record(sd_diags *d, int kind, const char *file, int line, int col
         snprintf(text, len, "%s: %s: in '%s': %s", where, what, var, msg);
     else
         snprintf(text, len, "%s: %s: %s", where, what, msg);
+    if (dg_escape(&text) != 0)
+        return;
     if (SD_GROW(d->items, d->cap, d->n + 1) != 0) {
         free(text);
         return;

@@ -1023,6 +1023,14 @@ static void read_sim_specs(xm_reader *r, xmlNode *n, xm_file *f)
             }
             f->dt = v;
             f->have_dt = 1;
+        } else if (c->type == XML_ELEMENT_NODE && is_xmile(c)) {
+            /* a misspelt or foreign setting (<saveper>, Vensim's word, for save_interval)
+             * would silently leave its default in force; a vendor's namespace is its own */
+            const char *name = (const char *)c->name;
+            int save = strcmp(name, "saveper") == 0 || strcmp(name, "save_interval") == 0;
+            warning(r, elem_pos(r, c), NULL, "<%.40s> in <sim_specs> is not an XMILE setting: "
+                    "ignored%s", name,
+                    save ? " (the save interval is <sim_specs save_interval=\"...\">)" : "");
         }
     }
     if (f->dt <= 0)
@@ -1258,7 +1266,23 @@ static void on_xml_error(void *ctx, xmlErrorPtr e)
     if (!r || !e)
         return;
     char msg[512];
-    snprintf(msg, sizeof msg, "%s", e->message ? e->message : "XML error");
+    /* libxml2's own names are not the user's: a function's name before the message
+     * ("xmlSAX2Characters: huge text node") and its options after it ("use XML_PARSE_HUGE
+     * option") are left out */
+    const char *m = e->message ? e->message : "XML error";
+    size_t fn = strspn(m, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_");
+    if (strncmp(m, "xml", 3) == 0 && fn > 3 && m[fn] == ':' && m[fn + 1] == ' ')
+        m += fn + 2;
+    snprintf(msg, sizeof msg, "%s", m);
+    char *huge = strstr(msg, "use XML_PARSE_HUGE");
+    if (!huge)
+        huge = strstr(msg, "XML_PARSE_HUGE");
+    if (huge) {
+        while (huge > msg && (huge[-1] == ' ' || huge[-1] == ','))
+            huge--;
+        snprintf(huge, sizeof msg - (size_t)(huge - msg),
+                 " (more than the XML reader takes)");
+    }
     trim(msg);
     xm_pos p = at(e->line, e->int2);
     if (e->domain == XML_FROM_NAMESPACE || e->level == XML_ERR_WARNING) {

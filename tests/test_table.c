@@ -262,6 +262,20 @@ static void test_points(void **state)
     snprintf(want, sizeof want, "%s:3:4: error: a NUL byte: not a text file", path);
     assert_string_equal(only_message(d), want);
     sd_diags_free(d);
+    /* a cell with an escape sequence: quoted with its control characters escaped, so that a
+     * garbage file cannot drive the terminal the message is printed on (ESC, DEL, C1) */
+    static const char esc_points[] = "x,y\n0,1\n1,\033[31m\177\xc2\x9b" "2\n";
+    f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(esc_points, 1, sizeof esc_points - 1, f), sizeof esc_points - 1);
+    assert_int_equal(fclose(f), 0);
+    d = sd_diags_new();
+    x = y = NULL;
+    assert_int_equal(sd_points_read(path, &x, &y, &n, d), -1);
+    snprintf(want, sizeof want,
+             "%s:3:3: error: expected a number, found '\\x1b[31m\\x7f\\x9b2'", path);
+    assert_string_equal(only_message(d), want);
+    sd_diags_free(d);
 }
 
 static void test_write(void **state)

@@ -1002,10 +1002,65 @@ static void test_rewrite(void **state)
     assert_int_equal(cr_free(r), 0);
 }
 
+/* libxml2's internals do not reach the user: its option names ("use XML_PARSE_HUGE option")
+ * and function names ("xmlSAX2Characters: ") are left out of its messages. A sheet's XML is
+ * parsed without the model's depth scan, so libxml2's own depth limit speaks there. */
+static void test_xml_messages(void **state)
+{
+    (void)state;
+    char buf[8000] = "<r>";
+    for (int i = 0; i < 300; i++)
+        strcat(buf, "<a>");
+    for (int i = 0; i < 300; i++)
+        strcat(buf, "</a>");
+    strcat(buf, "</r>");
+    sd_diags *d = sd_diags_new();
+    int rc;
+    assert_null(xm_parse_xml(buf, strlen(buf), "deep.xml", d, &rc));
+    assert_int_equal(rc, SD_EMODEL);
+    assert_true(sd_diags_count(d) >= 1);
+    for (int i = 0; i < sd_diags_count(d); i++) {
+        const char *m = sd_diags_message(d, i);
+        if (strstr(m, "XML_PARSE") || strstr(m, ": xml")) {
+            sd_diags_print(d, stderr);
+            fail_msg("libxml2's internals in '%s'", m);
+        }
+    }
+    assert_string_equal(sd_diags_message(d, 0),
+                        "deep.xml:1:772: error: Excessive depth in document: 256 (more than the "
+                        "XML reader takes)");
+    sd_diags_free(d);
+}
+
+/* A setting XMILE does not have is warned, naming it (<saveper> was silently ignored, the
+ * results saved every DT); a vendor's namespace is left alone. */
+static void test_unknown_settings(void **state)
+{
+    (void)state;
+    rd t;
+    assert_int_equal(read_text(&t, "<xmile xmlns=\"http://docs.oasis-open.org/xmile/ns/XMILE/v1.0\" "
+                                   "xmlns:isee=\"http://iseesystems.com/XMILE\" version=\"1.0\">\n"
+                                   "<sim_specs><start>0</start><stop>2</stop>\n"
+                                   "<saveper>1</saveper> <isee:x>1</isee:x> <stepsize/>\n"
+                                   "</sim_specs><model><variables><aux name=\"a\"><eqn>1</eqn>"
+                                   "</aux></variables></model></xmile>\n"),
+                     SD_OK);
+    assert_int_equal(sd_diags_count(t.d), 2);
+    assert_string_equal(sd_diags_message(t.d, 0),
+                        "t.xmile:3:1: warning: <saveper> in <sim_specs> is not an XMILE setting: "
+                        "ignored (the save interval is <sim_specs save_interval=\"...\">)");
+    assert_string_equal(sd_diags_message(t.d, 1),
+                        "t.xmile:3:41: warning: <stepsize> in <sim_specs> is not an XMILE "
+                        "setting: ignored");
+    rd_done(&t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_teacup),
+        cmocka_unit_test(test_xml_messages),
+        cmocka_unit_test(test_unknown_settings),
         cmocka_unit_test(test_legacy_stmx),
         cmocka_unit_test(test_modules),
         cmocka_unit_test(test_gf_suite),
