@@ -69,8 +69,10 @@ static void em_expr(cc_emit *e, const ps_node *n, const em_ctx *x);
 static int em_new_loop(cc_emit *e, const int *dims, int nd)
 {
     cc *c = e->c;
+    /* -1 when out of memory (c->failed_alloc, which fails the compile): the callers stop
+     * there, as e->loops may be NULL (loop 0 of no array crashed) */
     if (cc_grow(c, (void **)&e->loops, &e->caploops, e->nloops + 1, sizeof(vm_loop)) < 0)
-        return 0;
+        return -1;
     vm_loop *l = &e->loops[e->nloops];
     l->first = e->next_reg;
     l->n = nd;
@@ -418,6 +420,8 @@ static void em_reduce_loop(cc_emit *e, const ps_node *arg, const int *dims, int 
 {
     int saved_reg = e->next_reg;
     int loop = em_new_loop(e, dims, nd);
+    if (loop < 0)
+        return;
     em_ctx inner = *x;
     for (int i = 0; i < nd; i++) {
         em_bind(&inner, dims[i], e->loops[loop].first + i, 0);
@@ -743,6 +747,8 @@ static void em_var(cc_emit *e, int idx, int per_step)
         return;
     }
     int loop = em_new_loop(e, v->dims, v->ndims);
+    if (loop < 0)
+        return;
     for (int d = 0; d < v->ndims; d++)
         em_bind(&x, v->dims[d], e->loops[loop].first + d, 0);
     x.loop = loop;
@@ -771,6 +777,8 @@ static void em_derivative(cc_emit *e, int s)
     int loop = -1;
     if (v->ndims > 0) {
         loop = em_new_loop(e, v->dims, v->ndims);
+        if (loop < 0)
+            return;
         for (int d = 0; d < v->ndims; d++)
             em_bind(&x, v->dims[d], e->loops[loop].first + d, 0);
         x.loop = loop;

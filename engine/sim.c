@@ -78,6 +78,24 @@ static double sim_saveper(const sd_sim *s, const double *v)
     return saveper > 0 && isfinite(saveper) ? saveper : s->dt;
 }
 
+/* gsl_rng_alloc, made here: GSL's own calls its error handler when memory runs out, whose
+ * default aborts the process; this returns NULL instead. The generator is as gsl_rng_alloc
+ * makes it (the type, its state zeroed, the default seed), freed by gsl_rng_free. */
+static gsl_rng *sm_rng_new(const gsl_rng_type *t)
+{
+    gsl_rng *r = malloc(sizeof *r);
+    if (!r)
+        return NULL;
+    r->type = t;
+    r->state = calloc(1, t->size);
+    if (!r->state) {
+        free(r);
+        return NULL;
+    }
+    gsl_rng_set(r, gsl_rng_default_seed);
+    return r;
+}
+
 sd_sim *sd_sim_new(const sd_model *m, const sd_sim_options *o, sd_diags *d)
 {
     sd_sim_options def;
@@ -146,7 +164,7 @@ sd_sim *sd_sim_new(const sd_model *m, const sd_sim_options *o, sd_diags *d)
         s->gfs[g] = m->gfs[g];
     s->expected_runs = o->expected_runs > 1 ? o->expected_runs : 1;
     /* one random stream per simulation: runs in parallel never share a generator */
-    s->ctx.rng = gsl_rng_alloc(gsl_rng_mt19937);
+    s->ctx.rng = sm_rng_new(gsl_rng_mt19937);
     if (!s->ctx.rng) {
         sd_sim_free(s);
         return NULL;

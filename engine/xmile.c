@@ -128,6 +128,18 @@ static char *take(xm_reader *r, xmlChar *s)
     return need(r, c);
 }
 
+/* The text of node n (an element or an attribute) moved into the arena: libxml2 gives an
+ * empty string for no text, so NULL is its allocation failing, not an absent text. */
+static char *node_text(xm_reader *r, xmlNode *n) { return need(r, take(r, xmlNodeGetContent(n))); }
+
+/* Frees doc, and the copy of the last error libxml2 keeps for this thread until the next one
+ * (a load leaves nothing allocated behind it). */
+static void free_doc(xmlDocPtr doc)
+{
+    xmlFreeDoc(doc);
+    xmlResetLastError();
+}
+
 /* ---- the raw bytes: encoding, DOCTYPE, start tags ---- */
 
 static int is_blank(int c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
@@ -510,7 +522,7 @@ static const char *attr(xm_reader *r, xmlNode *n, const char *name)
 {
     for (xmlAttr *a = n->properties; a; a = a->next)
         if (!a->ns && strcmp((const char *)a->name, name) == 0)
-            return take(r, xmlNodeGetContent((xmlNode *)a));
+            return node_text(r, (xmlNode *)a);
     return NULL;
 }
 
@@ -520,16 +532,12 @@ static const char *attr_any_ns(xm_reader *r, xmlNode *n, const char *local)
     for (xmlAttr *a = n->properties; a; a = a->next) {
         const char *name = (const char *)a->name, *colon = strrchr(name, ':');
         if (strcmp(colon && !a->ns ? colon + 1 : name, local) == 0)
-            return take(r, xmlNodeGetContent((xmlNode *)a));
+            return node_text(r, (xmlNode *)a);
     }
     return NULL;
 }
 
-static char *content(xm_reader *r, xmlNode *n)
-{
-    char *s = take(r, xmlNodeGetContent(n));
-    return s ? s : need(r, ar_strdup(r->a, ""));
-}
+static char *content(xm_reader *r, xmlNode *n) { return node_text(r, n); }
 
 static char *trim(char *s)
 {
@@ -689,7 +697,7 @@ static xm_gf *read_gf(xm_reader *r, xmlNode *g, const char *var)
                            : colon && strncmp(name, "simple:", 7) == 0;
         if (!simple || strcmp(colon && !a->ns ? colon + 1 : name, "type") != 0)
             continue;
-        const char *stype = take(r, xmlNodeGetContent((xmlNode *)a));
+        const char *stype = node_text(r, (xmlNode *)a);
         if (strcasecmp(stype, "forward") == 0)
             gf->type = XM_GF_FORWARD;
         else if (strcasecmp(stype, "raw") == 0)
@@ -1312,14 +1320,27 @@ static void on_doctype(void *ctx, const xmlChar *name, const xmlChar *ext_id, co
  * no entity is declared, let alone substituted; no network; the bytes taken as UTF-8. NULL
  * with *rc = SD_ENOMEM when no context could be had; else the tree or NULL, *wellformed
  * libxml2's verdict (the caller decides what is an error). */
+/* libxml2's generic error handler: silent (every message worth showing comes through the
+ * parser context's structured handler, on_xml_error). */
+static void xm_quiet(void *ctx, const char *msg, ...)
+{
+    (void)ctx;
+    (void)msg;
+}
+
 static xmlDocPtr parse_policy(xm_reader *r, int *rc, int *wellformed)
 {
     *wellformed = 0;
     /* libxml2 2.9 sets up its global tables on first use without a lock, so two threads
      * reading their first models at once would race: initialise exactly once. */
     pthread_once(&xm_libxml_once, xmlInitParser);
+    /* what libxml2 would print itself (before the context's handler is in place: "parser
+     * error : Memory allocation failed") stays out of the user's terminal; this thread's
+     * handler, set each time since each thread has its own */
+    xmlSetGenericErrorFunc(NULL, xm_quiet);
     xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
     if (!ctxt) {
+        xmlResetLastError();
         *rc = SD_ENOMEM;
         return NULL;
     }
@@ -1338,6 +1359,9 @@ static xmlDocPtr parse_policy(xm_reader *r, int *rc, int *wellformed)
     xmlDocPtr doc = xmlCtxtReadMemory(ctxt, r->buf, (int)r->len, r->name, NULL, options);
     *wellformed = ctxt->wellFormed;
     xmlFreeParserCtxt(ctxt);
+    /* libxml2 keeps this thread's last error (copies of its texts) until the next one: freed
+     * here, so that a load leaves nothing allocated behind it */
+    xmlResetLastError();
     if (r->nxmlwarn > XM_MAX_XML_WARNINGS)
         warning(r, at(0, 0), NULL, "%d more XML warnings not shown",
                 r->nxmlwarn - XM_MAX_XML_WARNINGS);
@@ -1372,7 +1396,7 @@ static xmlDocPtr parse_doc(xm_reader *r, int *rc)
     if (!doc || !wellformed || !root || r->nerr) {
         if (r->nerr == 0)
             error(r, at(0, 0), NULL, "not well-formed XML");
-        xmlFreeDoc(doc);
+        free_doc(doc);
         *rc = SD_EMODEL;
         return NULL;
     }
@@ -1391,13 +1415,13 @@ static int read_doc(xm_reader *r, xm_file **out)
         return rc;
     xmlNode *root = xmlDocGetRootElement(doc);
     if (setjmp(r->oom)) {
-        xmlFreeDoc(doc);
+        free_doc(doc);
         return SD_ENOMEM;
     }
     xm_file *f = alloc(r, 1, sizeof *f);
     f->path = need(r, ar_strdup(r->a, r->name));
     read_xmile(r, root, f);
-    xmlFreeDoc(doc);
+    free_doc(doc);
     *out = f; /* even after errors: the compiler can still report the model's own */
     return r->nerr ? SD_EMODEL : SD_OK;
 }
@@ -1427,7 +1451,7 @@ struct _xmlDoc *xm_parse_xml(const char *buf, size_t len, const char *name, sd_d
     if (!doc || !wellformed || !xmlDocGetRootElement(doc) || r.nerr) {
         if (r.nerr == 0)
             error(&r, at(0, 0), NULL, "not well-formed XML");
-        xmlFreeDoc(doc);
+        free_doc(doc);
         *rc = SD_EMODEL;
         return NULL;
     }
@@ -1643,7 +1667,7 @@ int sd_xmile_rewrite(const char *in, const char *out, const sd_xmile_change *cha
         rc = buf ? sd_write_file(out, (const char *)buf, (size_t)size, d) : SD_ENOMEM;
         xmlFree(buf);
     }
-    xmlFreeDoc(doc);
+    free_doc(doc);
     free(r.tags);
     free(text);
     return rc;
