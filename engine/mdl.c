@@ -8,6 +8,7 @@
  * by element, subrange by subrange, :EXCEPT:) and names ranges before or after their use.
  */
 #include "mdl.h"
+#include "limit.h"
 
 #include <locale.h>
 #include <math.h>
@@ -23,7 +24,6 @@
 #include "vget.h"
 
 #define MDL_MAX_DIMS 8   /* subscripts of one variable (the compiler's own limit) */
-#define MDL_MAX_RANGE 1000000 /* elements of a numeric range (A1-A1000000) */
 
 /* ---- the reader's state ---- */
 
@@ -846,8 +846,18 @@ static void mdl_numeric_range(mdl_reader *r, mdl_range *g, const char *a, const 
         return;
     }
     long lo = strtol(a + pa, NULL, 10), hi = strtol(b + pb, NULL, 10);
-    if (hi < lo || hi - lo >= MDL_MAX_RANGE) {
+    if (hi < lo) {
         mdl_error(r, off, g->name, "bad numeric range (%s-%s)", a, b);
+        return;
+    }
+    /* the elements the range would make, held to the limit on a dimension's size */
+    const sd_limits *lim = r->opts ? r->opts->lim : NULL;
+    if ((double)hi - (double)lo + 1 > lm_get(lim, SD_LIMIT_DIMENSION_SIZE)) {
+        char msg[700];
+        mdl_error(r, off, g->name, "%s",
+                  lm_text(msg, sizeof msg, lim, SD_LIMIT_DIMENSION_SIZE,
+                          "the numeric range %s-%s has %.0f elements", a, b,
+                          (double)hi - (double)lo + 1));
         return;
     }
     for (long k = lo; k <= hi; k++) {

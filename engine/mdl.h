@@ -20,6 +20,7 @@
 typedef struct {
     const char *const *data; /* paths as given */
     int ndata;
+    const sd_limits *lim;    /* the load's limits (dimension-size for a numeric range), or NULL */
 } mdl_options;
 
 /* Reads the Vensim model at path (o may be NULL). Returns SD_OK with *out filled, SD_EIO when

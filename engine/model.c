@@ -37,9 +37,10 @@ static int md_read(const char *path, const char *buf, size_t len, const mdl_opti
                    const sd_limits *lim, ar_arena *a, sd_diags *d, xm_file **f)
 {
     int vensim = buf ? mdl_looks_like_vensim(buf, len) : mdl_is_mdl_path(path);
+    mdl_options with = {o ? o->data : NULL, o ? o->ndata : 0, lim};
     if (vensim)
-        return buf ? mdl_read_buffer(buf, len, path, o, a, d, f)
-                   : mdl_read_file(path, o, a, d, f);
+        return buf ? mdl_read_buffer(buf, len, path, &with, a, d, f)
+                   : mdl_read_file(path, &with, a, d, f);
     return buf ? xm_read_buffer(buf, len, path, lim, a, d, f)
                : xm_read_file(path, lim, a, d, f);
 }
@@ -92,7 +93,7 @@ int sd_model_load_data(const char *path, const char *const *data, int ndata, sd_
 int sd_model_load_data_limited(const char *path, const char *const *data, int ndata,
                                const sd_limits *l, sd_diags *d, sd_model **out)
 {
-    mdl_options o = {data, ndata};
+    mdl_options o = {data, ndata, NULL};
     return md_load(path, NULL, 0, &o, l, d, out);
 }
 

@@ -316,6 +316,18 @@ static void test_reader_limits(void **state)
                &l,
                "t.xmile:3:13: error: in 'd': the dimension has 3 elements, more than the limit "
                "dimension-size=2 (raise it with --limit dimension-size=N)\n");
+    /* a Vensim numeric range is held to the same limit (it was a fixed million) */
+    sd_model *vm;
+    char *got;
+    assert_int_equal(load("{UTF-8}\nr: (A1-A5) ~~|\nx[r] = 1 ~~|\nFINAL TIME = 1 ~~|\n"
+                          "INITIAL TIME = 0 ~~|\nTIME STEP = 1 ~~|\nSAVEPER = TIME STEP ~~|\n",
+                          &l, &vm, &got),
+                     SD_EMODEL);
+    assert_null(vm);
+    assert_non_null(strstr(got, "t.xmile:2:4: error: in 'r': the numeric range A1-A5 has 5 "
+                                "elements, more than the limit dimension-size=2 (raise it with "
+                                "--limit dimension-size=N)\n"));
+    free(got);
 }
 
 static void test_equation_limits(void **state)
