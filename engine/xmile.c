@@ -1279,7 +1279,8 @@ static void on_xml_error(void *ctx, xmlErrorPtr e)
      * option") are left out */
     const char *m = e->message ? e->message : "XML error";
     size_t fn = strspn(m, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_");
-    if (strncmp(m, "xml", 3) == 0 && fn > 3 && m[fn] == ':' && m[fn + 1] == ' ')
+    if (strncmp(m, "xml", 3) == 0 && m[3] >= 'A' && m[3] <= 'Z' && m[fn] == ':' &&
+        m[fn + 1] == ' ') /* a function's name: xmlSAX2..., not the attribute xmlns */
         m += fn + 2;
     snprintf(msg, sizeof msg, "%s", m);
     char *huge = strstr(msg, "use XML_PARSE_HUGE");

@@ -750,8 +750,13 @@ static void test_cli(void **state)
     cr_expect(r, 2, "simple: error: design: --optimize positions needs --bounds FILE\n");
     CR_DO(r, bin, "design", TEMPLATE, "--optimize", "parts");
     cr_expect(r, 2, "simple: error: design: --optimize needs -o NEW.xmile for the new model\n");
+    /* a folder is refused before any work; /dev/null is written through, as every output */
+    CR_DO(r, bin, "design", TEMPLATE, "-o", r->dir);
+    char want[700];
+    snprintf(want, sizeof want, "%s: error: the output is a folder, not a file\n", r->dir);
+    cr_expect(r, 2, want);
     CR_DO(r, bin, "design", TEMPLATE, "-o", "/dev/null");
-    cr_expect(r, 2, "/dev/null: error: the output exists, not a regular file: refused\n");
+    cr_expect(r, 0, NULL);
     CR_DO(r, bin, "design", TEMPLATE, "--mount", "base=NOPE-1");
     assert_int_equal(r->status, 2);
     assert_non_null(strstr(r->err, "no part 'NOPE-1'"));
