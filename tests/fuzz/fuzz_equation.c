@@ -1,5 +1,5 @@
 /* fuzz_equation.c: libFuzzer target for the equation lexer and parser (engine/lexer.c,
- * parser.c): any bytes as one equation's text. A tree comes back, or NULL with an error in the
+ * parser.c): any bytes as one equation's text, in XMILE's syntax and in Vensim's. A tree comes back, or NULL with an error in the
  * diagnostics; the tree's names are canonical and its positions inside the text. */
 #include "fuzzfile.h"
 
@@ -24,11 +24,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     ar_arena a;
     ar_init(&a);
     sd_diags *d = sd_diags_new();
-    ps_source src = {"fuzz.xmile", 1, 1, "x", NULL, 0};
-    ps_node *n = ps_parse(text, &src, NULL, &a, d);
-    if (!n && sd_diags_errors(d) == 0 && !a.failed)
-        abort(); /* a refusal must say why */
-    check(n, strlen(text));
+    /* XMILE's syntax, then Vensim's (the .mdl reader's), over the same text */
+    for (int vensim = 0; vensim < 2; vensim++) {
+        ps_source src = {"fuzz.xmile", 1, 1, "x", NULL, 0, vensim};
+        int before = sd_diags_errors(d);
+        ps_node *n = ps_parse(text, &src, NULL, &a, d);
+        if (!n && sd_diags_errors(d) == before && !a.failed)
+            abort(); /* a refusal must say why */
+        check(n, strlen(text));
+    }
     sd_diags_free(d);
     ar_free(&a);
     free(text);
