@@ -2134,6 +2134,13 @@ static void mdl_elements(mdl_reader *r, mdl_var *v, xm_var *x, int rates)
         if (rates) {
             el->eqn = d->rate;
             el->eqn_pos = mdl_pos(r, d->rate_off, d->rate_off + (int)strlen(d->rate));
+        } else if (d->kind == MDL_NUMBERS && v->item[e] >= d->nnums) {
+            /* fewer numbers than elements, reported where they are counted: no number to
+             * read here (the list's end was read past, fuzz_mdl's first crash) */
+            el->eqn = "0";
+            el->eqn_pos = x->pos;
+            el->over = NULL;
+            el->n_over = 0;
         } else if (d->kind == MDL_NUMBERS) {
             el->eqn = d->nums[v->item[e]];
             el->eqn_pos = mdl_pos_at(r, d->num_off[v->item[e]]);

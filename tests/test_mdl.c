@@ -431,6 +431,11 @@ static void test_errors(void **state)
     fails_with(MDL("a= b + nosuch ~~|\nb= 1 ~~|\n"),
                "m.mdl:2:8: error: in 'a': unknown variable 'nosuch'");
     fails_with(MDL("a= 1 +\n\t* 2 ~~|\n"), "m.mdl:3:2: error: in 'a': unexpected '*'");
+    /* a list of fewer numbers than elements, then the variable again: each element's number
+     * was read past the list's end (SIGSEGV, found by fuzz_mdl) */
+    fails_with(MDL("d1: (x1-x3) ~~|\nd2: (y1-y2) ~~|\nv[d2,d1]= 1, 2 ~~|\n"
+                   "v[d2,d1]= 1,2,3;4,5,6; ~~|\n"),
+               "m.mdl:4:11: error: in 'v': 2 numbers for the 6 elements the subscripts name");
     /* the GET functions that read a file: a missing file is an error at the call */
     fails_with(MDL("x:= GET XLS DATA('data.xls', 'Sheet1', 'A', 'B2') ~~|\n"),
                "m.mdl:2:5: error: in 'x': GET XLS DATA: data.xls: cannot open file: No such "
