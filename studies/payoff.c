@@ -14,9 +14,9 @@
  * allocates. The sum runs in data order, element after element, the same for every thread.
  *
  * A synthetic record (sd_synthetic) is the other way round: the elements' variables at a run's
- * saved rows, each with the noise its weight stands for (sigma = 1 / weight), from GSL's
- * Mersenne Twister, seeded: data with a known answer, whose payoff at the values that made
- * them is -chi^2 of as many points. */
+ * saved rows, each with the noise its weight stands for (sigma = 1 / weight), drawn by GSL's
+ * gsl_ran_gaussian from the studies' stream of the seed (stream 0): data with a known answer,
+ * whose payoff at the values that made them is -chi^2 of as many points. */
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -27,8 +27,8 @@
 #include <strings.h>
 
 #include <gsl/gsl_randist.h>
-#include <gsl/gsl_rng.h>
 
+#include "rng.h"
 #include "studies.h"
 #include "text.h"
 
@@ -622,7 +622,6 @@ int sd_synthetic(const sd_model *m, const sd_payoff *p, sd_sim *s, unsigned long
     if (rc == SD_OK && r.nomem)
         rc = SD_ENOMEM;
     sd_csv *t = rc == SD_OK ? calloc(1, sizeof *t) : NULL;
-    gsl_rng *g = t ? gsl_rng_alloc(gsl_rng_mt19937) : NULL;
     if (rc == SD_OK && t) {
         t->ncols = n + 1;
         t->nrows = r.rows;
@@ -630,7 +629,7 @@ int sd_synthetic(const sd_model *m, const sd_payoff *p, sd_sim *s, unsigned long
         t->cols = calloc((size_t)n + 1, sizeof *t->cols);
         t->lines = malloc(((size_t)r.rows + 1) * sizeof *t->lines);
     }
-    int ok = g && t->names && t->cols && t->lines;
+    int ok = t && t->names && t->cols && t->lines;
     for (int c = 0; ok && c <= n; c++) {
         const sd_payoff_elem *pe = c ? &p->e[c - 1] : NULL;
         t->names[c] = strdup(!pe ? "time" : pe->column ? pe->column : pe->var);
@@ -638,7 +637,9 @@ int sd_synthetic(const sd_model *m, const sd_payoff *p, sd_sim *s, unsigned long
         ok = t->names[c] && t->cols[c];
     }
     if (ok) {
-        gsl_rng_set(g, seed);
+        sd_rng stream; /* the studies' stream, read by GSL's Gaussian */
+        sd_rng_seed(&stream, (uint64_t)seed, 0);
+        gsl_rng g = st_rng_gsl(&stream);
         t->header_line = 1;
         for (int k = 0; k < r.rows; k++) {
             t->lines[k] = k + 2;
@@ -646,13 +647,11 @@ int sd_synthetic(const sd_model *m, const sd_payoff *p, sd_sim *s, unsigned long
             snprintf(clock, sizeof clock, "%.12g", r.t[k]);
             t->cols[0][k] = strtod(clock, NULL);
             for (int i = 0; i < n; i++) /* row after row, element after element */
-                t->cols[i + 1][k] = r.v[k * n + i] + gsl_ran_gaussian(g, sigma[i]);
+                t->cols[i + 1][k] = r.v[k * n + i] + gsl_ran_gaussian(&g, sigma[i]);
         }
     } else if (rc == SD_OK) {
         rc = SD_ENOMEM;
     }
-    if (g)
-        gsl_rng_free(g);
     free(r.v);
     free(r.t);
     free(col);

@@ -412,10 +412,10 @@ int sd_fit_errors(const sd_fit *f, sd_sim *s, double *errors, double *payoff, sd
  * is set (its constants, its stop, its save interval: one row of the record per saved row),
  * and at each row each element of p's variable plus Gaussian noise of standard deviation
  * 1 / weight (the measurement error a weight of 1/sigma stands for; a weight given as a
- * constant's name takes the model's value), drawn by GSL's Mersenne Twister (gsl_rng_mt19937)
- * seeded with seed, row after row, element after element. The columns are "time" (each row's
- * time to 12 digits, as a clock writes it) and each element's data column (its variable's name
- * when p maps none), as sd_fit_new reads them back.
+ * constant's name takes the model's value), drawn by GSL's gsl_ran_gaussian from the studies'
+ * random stream of seed (sd_rng_seed(seed, 0)), row after row, element after element. The
+ * columns are "time" (each row's time to 12 digits, as a clock writes it) and each element's
+ * data column (its variable's name when p maps none), as sd_fit_new reads them back.
  * SD_OK with *out the caller's (sd_csv_free); SD_EMODEL (a variable m lacks, a weight not
  * above 0, a data column named twice or "time": at the payoff's lines in d); SD_ERUN;
  * SD_ENOMEM. */

@@ -25,7 +25,7 @@ static const cli_opt syn_opts[] = {
                       "variable, under its data column's name, with Gaussian noise of\n"
                       "standard deviation 1 / its weight",
      cli_file, offsetof(syn_args, payoff)},
-    {"--seed", "N", "the noise's seed (GSL's Mersenne Twister; default 1)", cli_count,
+    {"--seed", "N", "the noise's seed (default 1)", cli_count,
      offsetof(syn_args, seed), 0, 2147483647, "needs a whole number, 0 or more"},
     {"--set", "NAME=V", "the value that made the record: override a constant (repeatable)",
      cli_list, offsetof(syn_args, sets)},
