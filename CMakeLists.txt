@@ -38,6 +38,9 @@ find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+# Vensim's GET XLS and GET DIRECT functions read spreadsheets (engine/sheet.c)
+pkg_check_modules(FREEXL REQUIRED IMPORTED_TARGET freexl)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)
 if(SIMPLE_SHOCK OR SIMPLE_STUDIES)
   # the searches of the mount design tool (mountlib/design.c: COBYLA) and of calibration
@@ -78,9 +81,10 @@ file(GLOB ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.c)
 file(GLOB BLOCK_SOURCES CONFIGURE_DEPENDS blocks/*.c)
 add_library(simple_engine_objects OBJECT ${ENGINE_SOURCES} ${BLOCK_SOURCES})
 target_include_directories(simple_engine_objects PRIVATE engine blocks ${SUNDIALS_INCLUDE_DIR})
-target_link_libraries(simple_engine_objects PRIVATE PkgConfig::LIBXML2 PkgConfig::GSL)
-set(SIMPLE_ENGINE_DEPS PkgConfig::LIBXML2 PkgConfig::GSL Threads::Threads ${SUNDIALS_LIBRARIES}
-    ${CMAKE_DL_LIBS} m)
+target_link_libraries(simple_engine_objects PRIVATE PkgConfig::LIBXML2 PkgConfig::GSL
+                      PkgConfig::FREEXL PkgConfig::LIBZIP)
+set(SIMPLE_ENGINE_DEPS PkgConfig::LIBXML2 PkgConfig::GSL PkgConfig::FREEXL PkgConfig::LIBZIP
+    Threads::Threads ${SUNDIALS_LIBRARIES} ${CMAKE_DL_LIBS} m)
 simple_public_library(simple_engine simple_engine_objects engine/simple.h engine)
 target_link_libraries(simple_engine INTERFACE ${SIMPLE_ENGINE_DEPS})
 # The same objects with every symbol visible, for white-box tests only.
@@ -217,7 +221,8 @@ if(CMOCKA_FOUND)
   add_library(simple_testsupport STATIC ${TEST_SUPPORT})
   target_include_directories(simple_testsupport PUBLIC tests
                              ${CMAKE_BINARY_DIR}/include/engine)
-  target_link_libraries(simple_testsupport PUBLIC PkgConfig::CMOCKA)
+  # xlsx.c writes the workbooks the spreadsheet tests read
+  target_link_libraries(simple_testsupport PUBLIC PkgConfig::CMOCKA PkgConfig::LIBZIP)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/test_*.c)
   foreach(src ${TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)

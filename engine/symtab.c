@@ -119,6 +119,27 @@ int cc_add_gf(cc *c, xm_gf *g, int owner)
     return c->ngfs++;
 }
 
+int cc_gf_as(cc *c, int var, int type)
+{
+    cc_var *v = &c->vars[var];
+    if (v->gf_as[type])
+        return v->gf_as[type] - 1;
+    int first = c->ngfs;
+    for (int k = 0; k < v->gf_count; k++) {
+        const xm_gf *g = c->gfs[v->gf_first + k];
+        xm_gf *copy = ar_alloc(c->a, sizeof *copy);
+        if (!copy || !g) {
+            c->failed_alloc = 1;
+            return v->gf_first;
+        }
+        *copy = *g;
+        copy->type = (xm_gf_type)type;
+        cc_add_gf(c, copy, var);
+    }
+    c->vars[var].gf_as[type] = first + 1;
+    return first;
+}
+
 int cc_const(cc *c, double x)
 {
     /* reuse the last few entries: equations repeat small constants */
@@ -129,6 +150,11 @@ int cc_const(cc *c, double x)
         return 0;
     c->consts[c->nconsts] = x;
     return c->nconsts++;
+}
+
+const bk_block *cc_block(const cc *c, const char *canon)
+{
+    return c->vensim_syntax ? bk_find_vensim(canon) : bk_find(canon);
 }
 
 int cc_fn(cc *c, const bk_block *b)

@@ -1,15 +1,19 @@
-/* test_conformance.c: runs every XMILE model of the public conformance suite (XMILE-INDEX.tsv)
- * through the public API and compares it with the reference output (rules in csvcompare.c).
- * Each case runs in a forked child under a time limit, so an engine crash or hang is one failed
- * case, not a dead runner. Only cases listed in tests/conformance/expected-pass.txt can fail
- * the test: the list is a ratchet, the rest is a report. */
+/* test_conformance.c: runs every XMILE model of the public conformance suite (XMILE-INDEX.tsv),
+ * and every Vensim .mdl model that has a reference output beside it, through the public API and
+ * compares it with the reference output (rules in csvcompare.c). Each case runs in a forked
+ * child under a time limit, so an engine crash or hang is one failed case, not a dead runner.
+ * Only cases listed in tests/conformance/expected-pass.txt (XMILE) and expected-pass-mdl.txt
+ * (Vensim) can fail the test: the lists are ratchets, the rest is a report. */
 #include "testutil.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <math.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -17,11 +21,13 @@
 
 #include "clirun.h"
 #include "csvcompare.h"
+#include "rows.h"
 #include "simple.h"
 #include "testmodel.h"
 
 #define CF_TIMEOUT 20 /* seconds a case may take before it counts as hung */
 #define CF_EXPECTED SIMPLE_SOURCE_DIR "/tests/conformance/expected-pass.txt"
+#define CF_EXPECTED_MDL SIMPLE_SOURCE_DIR "/tests/conformance/expected-pass-mdl.txt"
 
 /* One case: a model file and the reference output of its folder. */
 typedef struct {
@@ -248,6 +254,17 @@ static void cf_first_diag(const sd_diags *d, const char *dir, char *out, size_t 
             *p = ' ';
 }
 
+/* The models whose data variables read a data file of their folder, as the run that made
+ * their reference loaded it (Vensim's data sets; their folder's README says which). */
+static const struct {
+    const char *model; /* path in the suite */
+    const char *data;  /* the data file, in the same folder */
+} cf_data_of[] = {
+    /* "model_to_generate_data.mdl is used to generate data.vdf, which is used by
+     * test_data_from_other_model.mdl": data.tab is that run */
+    {"tests/data_from_other_model/test_data_from_other_model.mdl", "data.tab"},
+};
+
 static void cf_run_case(const char *dir, const cf_case *c, cc_result *res)
 {
     memset(res, 0, sizeof *res);
@@ -267,7 +284,23 @@ static void cf_run_case(const char *dir, const cf_case *c, cc_result *res)
         snprintf(res->reason, sizeof res->reason, "reference output: %s", err);
         goto done;
     }
-    int rc = sd_model_load(model_path, d, &m);
+    const char *data = NULL;
+    for (size_t k = 0; k < sizeof cf_data_of / sizeof cf_data_of[0]; k++)
+        if (strcmp(c->model, cf_data_of[k].model) == 0)
+            data = cf_data_of[k].data;
+    char *data_path = NULL;
+    if (data) {
+        const char *slash = strrchr(model_path, '/');
+        size_t n = slash ? (size_t)(slash - model_path) + 1 : 0;
+        data_path = malloc(n + strlen(data) + 1);
+        if (data_path) {
+            memcpy(data_path, model_path, n);
+            strcpy(data_path + n, data);
+        }
+    }
+    int rc = data_path ? sd_model_load_data(model_path, (const char *const *)&data_path, 1, d, &m)
+                       : sd_model_load(model_path, d, &m);
+    free(data_path);
     if (rc != SD_OK || !m) {
         snprintf(res->reason, sizeof res->reason, "load failed (%d): ", rc);
         cf_first_diag(d, dir, res->reason, sizeof res->reason);
@@ -407,8 +440,8 @@ static int cf_index_has(const cf_index *ix, const char *model)
 
 /* Rewrites expected-pass.txt: the passing cases of this run, plus the listed cases of the
  * index this run did not try (so that SIMPLE_CONFORMANCE_ONLY does not drop the rest). */
-static int cf_write_expected(const cf_index *ix, const cf_list *listed, const cf_list *ran,
-                             const cf_list *passed)
+static int cf_write_expected(const char *path, const char *kind, const cf_index *ix,
+                             const cf_list *listed, const cf_list *ran, const cf_list *passed)
 {
     cf_list all = {0};
     for (int i = 0; i < listed->n; i++)
@@ -421,19 +454,20 @@ static int cf_write_expected(const cf_index *ix, const cf_list *listed, const cf
             goto fail;
     if (all.n > 1)
         qsort(all.items, (size_t)all.n, sizeof *all.items, cf_strcmp_p);
-    FILE *f = fopen(CF_EXPECTED, "w");
+    FILE *f = fopen(path, "w");
     if (!f) {
-        printf("conformance: cannot write %s: %s\n", CF_EXPECTED, strerror(errno));
+        printf("conformance: cannot write %s: %s\n", path, strerror(errno));
         goto fail;
     }
-    fprintf(f, "# Conformance cases that must keep passing at the suite tolerance (2e-3): one\n"
-               "# model path a line, relative to the suite directory. tests/test_conformance.c\n"
-               "# fails when one of them fails. Rewritten from the cases passing now by\n"
-               "# SIMPLE_CONFORMANCE_WRITE=1 ctest -R test_conformance.\n");
+    fprintf(f, "# %s conformance cases that must keep passing at the suite tolerance (2e-3):\n"
+               "# one model path a line, relative to the suite directory.\n"
+               "# tests/test_conformance.c fails when one of them fails. Rewritten from the\n"
+               "# cases passing now by SIMPLE_CONFORMANCE_WRITE=1 ctest -R test_conformance.\n",
+            kind);
     for (int i = 0; i < all.n; i++)
         fprintf(f, "%s\n", all.items[i]);
     int bad = fclose(f) != 0;
-    printf("conformance: wrote %d cases to %s\n", all.n, CF_EXPECTED);
+    printf("conformance: wrote %d cases to %s\n", all.n, path);
     cf_list_free(&all);
     return bad ? -1 : 0;
 fail:
@@ -441,33 +475,125 @@ fail:
     return -1;
 }
 
-/* Environment: SIMPLE_CONFORMANCE_DIR (where the suite is), SIMPLE_CONFORMANCE_ONLY (run the
- * cases whose path contains this), SIMPLE_CONFORMANCE_TIMEOUT (seconds a case, default 20),
- * SIMPLE_CONFORMANCE_WRITE=1 (rewrite expected-pass.txt from this run; never fails then). */
-static void test_conformance_suite(void **state)
-{
-    (void)state;
-    const char *dir = tm_suite_dir();
-    char *index_path = cf_join(dir, "XMILE-INDEX.tsv");
-    assert_non_null(index_path);
-    char *index_text = cr_slurp(index_path);
-    free(index_path);
-    if (!index_text) {
-        printf("conformance suite not found at %s: skipped\n", dir);
-        skip();
-    }
-    cf_index ix = {0};
-    int rc = cf_each_line(index_text, cf_index_line, &ix);
-    free(index_text);
-    assert_int_equal(rc, 0);
+/* ---- the Vensim models: every .mdl of the suite with an output.tab or output.csv beside it */
 
+static int cf_ends_with(const char *s, const char *tail)
+{
+    size_t n = strlen(s), k = strlen(tail);
+    return n >= k && strcasecmp(s + n - k, tail) == 0;
+}
+
+static int cf_exists(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (f)
+        fclose(f);
+    return f != NULL;
+}
+
+/* The .mdl files whose reference is not the folder's output file, and why (their folder's
+ * README says so); NULL: the model has none, and is no case. */
+static const struct {
+    const char *model;  /* path in the suite */
+    const char *output; /* its reference, in the same folder, or NULL */
+} cf_reference_of[] = {
+    /* "model_to_generate_data.mdl is used to generate data.vdf ... The conversion of data.vdf to
+     * tab file is provided": data.tab is this model's run, output.tab the other model's */
+    {"tests/data_from_other_model/model_to_generate_data.mdl", "data.tab"},
+    /* "test_get_time_value_simple.mdl currently used simple model. test_get_time_value.mdl,
+     * future model": output.tab is the simple model's run (time -10 to 50, offsets
+     * (dim - 20)/3); this one runs from 50 to 100 and has no reference yet */
+    {"tests/get_time_value/test_get_time_value.mdl", NULL},
+};
+
+/* Adds the .mdl files under dir/rel (rel "" for dir itself) to ix, depth first. */
+static int cf_scan_mdl(cf_index *ix, const char *dir, const char *rel, int depth)
+{
+    char *path = rel[0] ? cf_join(dir, rel) : strdup(dir);
+    if (!path)
+        return -1;
+    DIR *dp = opendir(path);
+    if (!dp) {
+        free(path);
+        return 0;
+    }
+    cf_list names = {0};
+    struct dirent *de;
+    int rc = 0;
+    while ((de = readdir(dp)) != NULL)
+        if (de->d_name[0] != '.' && cf_list_add(&names, de->d_name, strlen(de->d_name)) != 0)
+            rc = -1;
+    closedir(dp);
+    if (names.n > 1)
+        qsort(names.items, (size_t)names.n, sizeof *names.items, cf_strcmp_p);
+    /* the reference output of this folder, if any */
+    const char *output = NULL;
+    char *tab = cf_join(path, "output.tab"), *csv = cf_join(path, "output.csv");
+    if (tab && cf_exists(tab))
+        output = "output.tab";
+    else if (csv && cf_exists(csv))
+        output = "output.csv";
+    free(tab);
+    free(csv);
+    for (int i = 0; i < names.n && rc == 0; i++) {
+        char *sub = rel[0] ? cf_join(rel, names.items[i]) : strdup(names.items[i]);
+        if (!sub) {
+            rc = -1;
+            break;
+        }
+        if (cf_ends_with(sub, ".mdl")) {
+            if (output) {
+                if (ix->n == ix->cap) {
+                    int cap = ix->cap ? ix->cap * 2 : 128;
+                    cf_case *c = realloc(ix->cases, (size_t)cap * sizeof *c);
+                    if (!c) {
+                        free(sub);
+                        rc = -1;
+                        break;
+                    }
+                    ix->cases = c;
+                    ix->cap = cap;
+                }
+                const char *ref = output;
+                int listed = 0;
+                for (size_t k = 0; k < sizeof cf_reference_of / sizeof cf_reference_of[0]; k++)
+                    if (strcmp(sub, cf_reference_of[k].model) == 0) {
+                        ref = cf_reference_of[k].output;
+                        listed = 1;
+                    }
+                if (listed && !ref) {
+                    free(sub);
+                    continue;
+                }
+                ix->cases[ix->n].model = sub;
+                ix->cases[ix->n].output = rel[0] ? cf_join(rel, ref) : strdup(ref);
+                ix->n++;
+                continue;
+            }
+        } else if (depth < 8) {
+            rc = cf_scan_mdl(ix, dir, sub, depth + 1);
+        }
+        free(sub);
+    }
+    cf_list_free(&names);
+    free(path);
+    return rc;
+}
+
+/* Runs the cases of ix, reports each, and checks them against the ratchet list at expected
+ * (kind names it in messages). Environment: SIMPLE_CONFORMANCE_ONLY (run the cases whose path
+ * contains this), SIMPLE_CONFORMANCE_TIMEOUT (seconds a case, default 20),
+ * SIMPLE_CONFORMANCE_WRITE=1 (rewrite the list from this run; never fails then). */
+static void cf_run_suite(const char *dir, const cf_index *ix, const char *expected,
+                         const char *kind)
+{
     cf_list listed = {0};
-    char *expected_text = cr_slurp(CF_EXPECTED);
+    char *expected_text = cr_slurp(expected);
     if (expected_text) {
         assert_int_equal(cf_each_line(expected_text, cf_expected_line, &listed), 0);
         free(expected_text);
     } else {
-        printf("conformance: %s not readable (%s): no case is required to pass\n", CF_EXPECTED,
+        printf("conformance: %s not readable (%s): no case is required to pass\n", expected,
                strerror(errno));
     }
 
@@ -481,8 +607,8 @@ static void test_conformance_suite(void **state)
 
     cf_list ran = {0}, passed = {0}, regressions = {0};
     int ncases = 0, npass = 0, nstrict = 0, nfail = 0;
-    for (int i = 0; i < ix.n; i++) {
-        const cf_case *c = &ix.cases[i];
+    for (int i = 0; i < ix->n; i++) {
+        const cf_case *c = &ix->cases[i];
         if (only && !strstr(c->model, only))
             continue;
         cc_result res;
@@ -509,32 +635,291 @@ static void test_conformance_suite(void **state)
             }
         }
     }
-    printf("conformance: %d cases, %d pass at 2e-3, %d pass strict, %d fail\n", ncases, npass,
-           nstrict, nfail);
+    printf("conformance (%s): %d cases, %d pass at 2e-3, %d pass strict, %d fail\n", kind, ncases,
+           npass, nstrict, nfail);
 
     for (int i = 0; i < listed.n; i++)
-        if (!cf_index_has(&ix, listed.items[i]))
-            printf("conformance: note: expected-pass.txt lists %s, which the index has not\n",
+        if (!cf_index_has(ix, listed.items[i]))
+            printf("conformance: note: %s lists %s, which the suite has not\n", expected,
                    listed.items[i]);
     for (int i = 0; i < regressions.n; i++)
         printf("REGRESSION  %s\n", regressions.items[i]);
     int nreg = regressions.n;
     if (rewrite)
-        assert_int_equal(cf_write_expected(&ix, &listed, &ran, &passed), 0);
+        assert_int_equal(cf_write_expected(expected, kind, ix, &listed, &ran, &passed), 0);
 
     cf_list_free(&ran);
     cf_list_free(&passed);
     cf_list_free(&regressions);
     cf_list_free(&listed);
-    cf_index_free(&ix);
     if (nreg && !rewrite)
-        fail_msg("%d case(s) of expected-pass.txt no longer pass", nreg);
+        fail_msg("%d %s case(s) of %s no longer pass", nreg, kind, expected);
+}
+
+/* The XMILE models of XMILE-INDEX.tsv. SIMPLE_CONFORMANCE_DIR says where the suite is. */
+static void test_conformance_suite(void **state)
+{
+    (void)state;
+    const char *dir = tm_suite_dir();
+    char *index_path = cf_join(dir, "XMILE-INDEX.tsv");
+    assert_non_null(index_path);
+    char *index_text = cr_slurp(index_path);
+    free(index_path);
+    if (!index_text) {
+        printf("conformance suite not found at %s: skipped\n", dir);
+        skip();
+    }
+    cf_index ix = {0};
+    int rc = cf_each_line(index_text, cf_index_line, &ix);
+    free(index_text);
+    assert_int_equal(rc, 0);
+    cf_run_suite(dir, &ix, CF_EXPECTED, "XMILE");
+    cf_index_free(&ix);
+}
+
+/* The Vensim models (.mdl) of the suite that have a reference output. */
+static void test_conformance_mdl(void **state)
+{
+    (void)state;
+    const char *dir = tm_suite_dir();
+    char *index_path = cf_join(dir, "XMILE-INDEX.tsv");
+    assert_non_null(index_path);
+    int present = cf_exists(index_path);
+    free(index_path);
+    if (!present) {
+        printf("conformance suite not found at %s: skipped\n", dir);
+        skip();
+    }
+    cf_index ix = {0};
+    assert_int_equal(cf_scan_mdl(&ix, dir, "", 0), 0);
+    cf_run_suite(dir, &ix, CF_EXPECTED_MDL, "Vensim");
+    cf_index_free(&ix);
+}
+
+/* ---- simple convert, and the two readers ---- */
+
+/* Every row of a run of m (NULL when it fails). */
+static int cf_run_flat(const sd_model *m, tr_flat *out)
+{
+    memset(out, 0, sizeof *out);
+    sd_sim_options o;
+    sd_sim_options_default(&o);
+    sd_sim *s = sd_sim_new(m, &o, NULL);
+    int rc = s ? sd_sim_run(s, tr_keep_flat, out, NULL) : SD_EMODEL;
+    sd_sim_free(s);
+    return rc == SD_OK && !out->overflow ? 0 : -1;
+}
+
+/* The model at path written as XMILE by sd_model_convert and loaded back (NULL on failure). */
+static sd_model *cf_converted(const char *path)
+{
+    char *text = NULL;
+    size_t len = 0;
+    FILE *mem = open_memstream(&text, &len);
+    if (!mem)
+        return NULL;
+    sd_diags *d = sd_diags_new();
+    int rc = sd_model_convert(path, mem, d);
+    fclose(mem);
+    sd_model *m = NULL;
+    if (rc == SD_OK)
+        sd_model_load_buffer(text, len, "converted.xmile", d, &m);
+    if (!m)
+        sd_diags_print(d, stdout);
+    sd_diags_free(d);
+    free(text);
+    return m;
+}
+
+/* simple convert round-trips the suite: each .mdl that runs, converted to XMILE and read back,
+ * has the same columns and the same rows to the last bit. Every one must. */
+static void test_conformance_convert(void **state)
+{
+    (void)state;
+    const char *dir = tm_suite_dir();
+    char *index_path = cf_join(dir, "XMILE-INDEX.tsv");
+    assert_non_null(index_path);
+    int present = cf_exists(index_path);
+    free(index_path);
+    if (!present) {
+        printf("conformance suite not found at %s: skipped\n", dir);
+        skip();
+    }
+    cf_index ix = {0};
+    assert_int_equal(cf_scan_mdl(&ix, dir, "", 0), 0);
+    const char *only = getenv("SIMPLE_CONFORMANCE_ONLY");
+    int same = 0, differ = 0, skipped = 0;
+    for (int i = 0; i < ix.n; i++) {
+        if (only && !strstr(ix.cases[i].model, only))
+            continue;
+        char *path = cf_join(dir, ix.cases[i].model);
+        assert_non_null(path);
+        sd_model *a = NULL;
+        tr_flat fa, fb = {0};
+        if (sd_model_load(path, NULL, &a) != SD_OK || cf_run_flat(a, &fa) != 0) {
+            skipped++; /* the .mdl itself does not run: the conformance test says why */
+            sd_model_free(a);
+            free(path);
+            continue;
+        }
+        sd_model *b = cf_converted(path);
+        int ok = b && sd_model_var_count(a) == sd_model_var_count(b);
+        for (int k = 0; ok && k < sd_model_var_count(a); k++)
+            ok = strcmp(sd_model_var_name(a, k), sd_model_var_name(b, k)) == 0;
+        ok = ok && cf_run_flat(b, &fb) == 0 && tr_same_flat(&fa, &fb);
+        if (ok) {
+            same++;
+        } else {
+            differ++;
+            printf("CONVERT DIFFERS  %s\n", ix.cases[i].model);
+        }
+        free(fa.v);
+        free(fb.v);
+        sd_model_free(a);
+        sd_model_free(b);
+        free(path);
+    }
+    printf("convert: %d .mdl models converted to XMILE give the same results bit for bit, %d do "
+           "not, %d do not run\n",
+           same, differ, skipped);
+    cf_index_free(&ix);
+    assert_int_equal(differ, 0);
+}
+
+/* The pairs of the suite whose .xmile (an xmutil conversion) says something else than its
+ * .mdl, so that the two readers cannot agree; each with what differs. */
+static const struct {
+    const char *xmile; /* the XMILE model, relative to the suite */
+    const char *why;   /* shown in the report */
+} cf_known_apart[] = {
+    {"tests/delays/test_delays.xmile",
+     "the conversion wrote Vensim's DELAY N as XMILE's DELAYN, whose stages all drain at the "
+     "current delay time (the .mdl matches the reference, the .xmile does not)"},
+    {"tests/input_functions/test_inputs.xmile",
+     "the conversion wrote Vensim's PULSE(3, 2) as XMILE's PULSE(DT, 3, 2)"},
+    {"tests/subscripted_delays/test_subscripted_delays.xmile",
+     "the .xmile's time step is 0.125, the .mdl's 0.25 (the .xmile fails the reference)"},
+    {"tests/zeroled_decimals/test_zeroled_decimals.xmile",
+     "the .xmile runs RK4, the .mdl Euler (the .xmile fails the reference)"},
+};
+
+/* The value of column key in a run of m with n columns, by canonical name; -1 if none. */
+static int cf_column(const sd_model *m, const char *key)
+{
+    char have[1024];
+    for (int i = 0; i < sd_model_var_count(m); i++)
+        if (strcmp(sd_canonical_name(sd_model_var_name(m, i), have, sizeof have), key) == 0)
+            return i;
+    return -1;
+}
+
+/* Every .mdl of the suite that has an .xmile beside it gives the same results through both
+ * readers: every column they share, at every time they share, identical or within the
+ * suite's tolerance (2e-3). A pair that differs fails the test unless cf_known_apart says
+ * why it must. */
+static void test_conformance_readers(void **state)
+{
+    (void)state;
+    const char *dir = tm_suite_dir();
+    char *index_path = cf_join(dir, "XMILE-INDEX.tsv");
+    assert_non_null(index_path);
+    char *index_text = cr_slurp(index_path);
+    free(index_path);
+    if (!index_text) {
+        printf("conformance suite not found at %s: skipped\n", dir);
+        skip();
+    }
+    cf_index xml = {0}, mdl = {0};
+    assert_int_equal(cf_each_line(index_text, cf_index_line, &xml), 0);
+    free(index_text);
+    assert_int_equal(cf_scan_mdl(&mdl, dir, "", 0), 0);
+    int exact = 0, close = 0, apart = 0, known = 0, pairs = 0;
+    for (int i = 0; i < mdl.n; i++) {
+        const char *slash = strrchr(mdl.cases[i].model, '/');
+        size_t folder = slash ? (size_t)(slash - mdl.cases[i].model) : 0;
+        for (int j = 0; j < xml.n; j++) {
+            const char *x = xml.cases[j].model;
+            if (strncmp(x, mdl.cases[i].model, folder) != 0 || x[folder] != '/' ||
+                !cf_ends_with(x, ".xmile"))
+                continue;
+            pairs++;
+            char *pm = cf_join(dir, mdl.cases[i].model), *px = cf_join(dir, x);
+            sd_model *a = NULL, *b = NULL;
+            tr_flat fa = {0}, fb = {0};
+            int ran = sd_model_load(pm, NULL, &a) == SD_OK &&
+                      sd_model_load(px, NULL, &b) == SD_OK && cf_run_flat(a, &fa) == 0 &&
+                      cf_run_flat(b, &fb) == 0;
+            double worst = ran ? 0 : INFINITY;
+            int same = ran, shared = 0;
+            int na = sd_model_var_count(a), nb = ran ? sd_model_var_count(b) : 0;
+            size_t rows_a = ran ? fa.n / (size_t)(1 + na) : 0;
+            size_t rows_b = ran ? fb.n / (size_t)(1 + nb) : 0;
+            for (int c = 0; ran && c < na; c++) {
+                char key[1024];
+                int k = cf_column(b, sd_canonical_name(sd_model_var_name(a, c), key, sizeof key));
+                if (k < 0)
+                    continue;
+                shared++;
+                for (size_t ra = 0, rb = 0; ra < rows_a && rb < rows_b;) {
+                    double ta = fa.v[ra * (size_t)(1 + na)], tb = fb.v[rb * (size_t)(1 + nb)];
+                    if (ta < tb) {
+                        ra++;
+                        continue;
+                    }
+                    if (tb < ta) {
+                        rb++;
+                        continue;
+                    }
+                    double va = fa.v[ra * (size_t)(1 + na) + 1 + (size_t)c];
+                    double vb = fb.v[rb * (size_t)(1 + nb) + 1 + (size_t)k];
+                    same &= va == vb || (isnan(va) && isnan(vb));
+                    if (fabs(va - vb) > worst || isnan(va) != isnan(vb))
+                        worst = isnan(va) != isnan(vb) ? INFINITY : fabs(va - vb);
+                    ra++;
+                    rb++;
+                }
+            }
+            const char *why = NULL;
+            for (size_t q = 0; q < sizeof cf_known_apart / sizeof cf_known_apart[0]; q++)
+                if (strcmp(cf_known_apart[q].xmile, x) == 0)
+                    why = cf_known_apart[q].why;
+            if (same && shared) {
+                exact++;
+            } else if (shared && worst <= 2e-3) {
+                close++;
+                printf("READERS CLOSE  %s and %s: at most %.3g apart\n", mdl.cases[i].model, x,
+                       worst);
+            } else if (why) {
+                known++;
+                printf("READERS APART  %s and %s: %s\n", mdl.cases[i].model, x, why);
+            } else {
+                apart++;
+                printf("READERS DIFFER  %s and %s: %s\n", mdl.cases[i].model, x,
+                       ran ? "results differ" : "one of them does not run");
+            }
+            free(fa.v);
+            free(fb.v);
+            sd_model_free(a);
+            sd_model_free(b);
+            free(pm);
+            free(px);
+        }
+    }
+    printf("readers: %d .mdl/.xmile pairs: %d identical, %d within 2e-3, %d apart as their "
+           "files say, %d differing\n",
+           pairs, exact, close, known, apart);
+    cf_index_free(&xml);
+    cf_index_free(&mdl);
+    assert_int_equal(apart, 0);
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_conformance_suite),
+        cmocka_unit_test(test_conformance_mdl),
+        cmocka_unit_test(test_conformance_convert),
+        cmocka_unit_test(test_conformance_readers),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -20,6 +20,7 @@ int cmd_run(int argc, char **argv);
 int cmd_check(int argc, char **argv);
 int cmd_info(int argc, char **argv);
 int cmd_modes(int argc, char **argv);
+int cmd_convert(int argc, char **argv);
 #ifdef SIMPLE_SHOCK
 int cmd_stiffness(int argc, char **argv);
 int cmd_transmissibility(int argc, char **argv);
@@ -131,6 +132,8 @@ sd_diags *cli_start(const cli_cmd *c, int argc, char **argv, int *early);
 
 /* Loads a model, printing every diagnostic to stderr. NULL on failure. */
 sd_model *cli_load(const char *path, sd_diags *d);
+/* The same with --data files for a Vensim model's data variables (sd_model_load_data). */
+sd_model *cli_load_data(const char *path, const cli_strings *data, sd_diags *d);
 /* Exit status for an engine status code. */
 int cli_status(int rc);
 /* printf into a malloc'd string (NULL when out of memory). */
