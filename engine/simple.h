@@ -268,7 +268,8 @@ typedef struct {
     int n;                 /* 0: the points are left alone */
 } sd_xmile_change;
 /* Reads the XMILE file `in` under the reader's own XML policy (UTF-8 only, DOCTYPE refused, no
- * entity substituted, no network: as sd_model_load), makes the n changes in order, and writes
+ * entity substituted, no network: as sd_model_load), or a Vensim .mdl converted to XMILE as
+ * sd_model_convert writes it (the .mdl is not changed), makes the n changes in order, and writes
  * the result to out through sd_write_file, comments and everything else kept. who names the
  * caller in messages ("mounts apply"), or NULL. An element's new equation in an array written
  * with one equation for all its elements writes the array out element by element first (each

@@ -10,6 +10,7 @@
 #include "xmile.h"
 
 #include "diag.h"
+#include "mdl.h"
 #include "parser.h"
 
 #include <ctype.h>
@@ -1504,7 +1505,8 @@ static int xe_expand(xmlDoc *doc, xmlNode *v)
                                     (const char *)names[j][idx[j]]);
         xmlNode *el = xmlNewNode(v->ns, (const xmlChar *)"element");
         if (!el || !xmlSetProp(el, (const xmlChar *)"subscript", (const xmlChar *)sub) ||
-            !xmlNewTextChild(el, v->ns, (const xmlChar *)"eqn", text) || !xmlAddPrevSibling(eqn, el))
+            !xmlNewTextChild(el, v->ns, (const xmlChar *)"eqn", text) ||
+            !xmlAddPrevSibling(eqn, el))
             rc = -1;
         for (int j = nd - 1; j >= 0; j--) { /* the last subscript varies fastest */
             if (++idx[j] < counts[j])
@@ -1600,12 +1602,32 @@ static int xe_apply(xm_reader *r, xmlDoc *doc, const sd_xmile_change *c, const c
     return rc;
 }
 
+/* The text of a Vensim .mdl as simple convert writes it: XMILE that loads to the same model,
+ * so that an edit of an .mdl is an edit of that XMILE (the .mdl itself is never written). */
+static int xe_read_mdl(const char *in, char **text, size_t *len, sd_diags *d)
+{
+    *text = NULL;
+    *len = 0;
+    FILE *mem = open_memstream(text, len);
+    if (!mem)
+        return SD_ENOMEM;
+    int rc = sd_model_convert(in, mem, d);
+    if (fclose(mem) != 0 && rc == SD_OK)
+        rc = SD_ENOMEM;
+    if (rc != SD_OK) {
+        free(*text);
+        *text = NULL;
+    }
+    return rc;
+}
+
 int sd_xmile_rewrite(const char *in, const char *out, const sd_xmile_change *changes, int n,
                      const char *who, sd_diags *d)
 {
     char *text;
     size_t len;
-    int rc = sd_read_file(in, &text, &len, d);
+    int rc = mdl_is_mdl_path(in) ? xe_read_mdl(in, &text, &len, d)
+                                 : sd_read_file(in, &text, &len, d);
     if (rc != SD_OK)
         return rc;
     xm_reader r;

@@ -13,6 +13,8 @@
  *   payoff       missing cells, data between the steps and the weighted errors, by hand
  *   synthetic    a record's noise against the formula: sigma 1/weight, mean 0
  *   recovery     the template's six constants from 20 % off: each interval holds its truth
+ *   mdl          the decay as a Vensim .mdl: the same optimum and intervals, and simple
+ *                calibrate's calibrated.xmile from it
  *   command      simple calibrate's folder and exit statuses; simple synthesize's record
  */
 #include "testutil.h"
@@ -37,6 +39,18 @@ static const char *const ld_model =
     "<aux name=\"initial level\"><eqn>50</eqn></aux>\n"
     "<aux name=\"rate\"><eqn>2</eqn></aux>\n"
     "</variables></model></xmile>\n";
+
+/* The same decay in Vensim's .mdl form, read by the same loader (sd_model_load_buffer tells
+ * the two apart by the first character, sd_model_load by the file's name). */
+static const char *const ld_mdl = "{UTF-8}\n"
+                                  "level = INTEG(-drain, initial level)\n\t~\t~\t|\n"
+                                  "drain = rate\n\t~\t~\t|\n"
+                                  "initial level = 50\n\t~\t~\t|\n"
+                                  "rate = 2\n\t~\t~\t|\n"
+                                  "FINAL TIME = 10\n\t~\t~\t|\n"
+                                  "INITIAL TIME = 0\n\t~\t~\t|\n"
+                                  "SAVEPER = TIME STEP\n\t~\t~\t|\n"
+                                  "TIME STEP = 0.5\n\t~\t~\t|\n";
 
 enum { LD_N = 11 };                  /* data at t = 0, 1, ..., 10 */
 static const double ld_l0 = 100, ld_r = 3, ld_sigma = 0.5;
@@ -63,7 +77,7 @@ typedef struct {
     char dir[256];
 } ld_case;
 
-static void ld_open(ld_case *k, const char *voc, int jobs)
+static void ld_open_model(ld_case *k, const char *model, const char *voc, int jobs)
 {
     memset(k, 0, sizeof *k);
     snprintf(k->dir, sizeof k->dir, "/tmp/test_calibrate_XXXXXX");
@@ -72,7 +86,9 @@ static void ld_open(ld_case *k, const char *voc, int jobs)
     snprintf(path, sizeof path, "%s/data.csv", k->dir);
     ld_data(path);
     k->d = sd_diags_new();
-    assert_int_equal(sd_model_load_buffer(ld_model, strlen(ld_model), "ld.xmile", k->d, &k->m),
+    assert_int_equal(sd_model_load_buffer(model, strlen(model), model == ld_mdl ? "ld.mdl"
+                                                                                : "ld.xmile",
+                                          k->d, &k->m),
                      SD_OK);
     const char *vpd = "*C\nlevel|measured level/2\n"; /* weight 1/sigma */
     assert_int_equal(sd_payoff_parse(vpd, strlen(vpd), "ld.vpd", &k->p, k->d), SD_OK);
@@ -88,6 +104,11 @@ static void ld_open(ld_case *k, const char *voc, int jobs)
     sd_runner_options ro = {.jobs = jobs, .vary = sd_voc_names(k->c), .nvary = k->c->nparams};
     sd_fit_sim_options(k->f, &ro.sim);
     assert_int_equal(sd_runner_new(k->m, &ro, &k->r, k->d), SD_OK);
+}
+
+static void ld_open(ld_case *k, const char *voc, int jobs)
+{
+    ld_open_model(k, ld_model, voc, jobs);
 }
 
 static void ld_close(ld_case *k)
@@ -546,6 +567,76 @@ static void test_recovery(void **state)
     sd_diags_free(d);
 }
 
+/* A Vensim .mdl calibrated as an XMILE model is: through the library, the optimum to 1e-6 and
+ * the profile intervals of the closed form (test_intervals); through simple calibrate, the
+ * .mdl file read by the shared loader and calibrated.xmile written from its conversion, which
+ * runs with the best values in it while the .mdl is left as it was. */
+static void test_mdl(void **state)
+{
+    (void)state;
+    double w2 = 1 / (ld_sigma * ld_sigma), st = 0, st2 = 0;
+    for (int i = 0; i < LD_N; i++) {
+        st += i;
+        st2 += (double)i * i;
+    }
+    double m00 = w2 * LD_N, m01 = -w2 * st, m11 = w2 * st2, det = m00 * m11 - m01 * m01;
+    double profile[2] = {2 * sqrt(m11 / det), 2 * sqrt(m00 / det)};
+    ld_case k;
+    ld_open_model(&k, ld_mdl, ld_voc, 2);
+    sd_calib_result *res = ld_calibrate(&k, SD_OPTIM_PRAXIS, SD_INTERVALS_PROFILE);
+    print_message(".mdl: L0 %.12g, r %.12g after %ld simulations\n", res->best[0], res->best[1],
+                  res->simulations);
+    assert_close(res->best[0], ld_l0, 1e-6);
+    assert_close(res->best[1], ld_r, 1e-6);
+    assert_true(res->converged);
+    for (int p = 0; p < 2; p++) {
+        assert_close_rel(res->best[p] - res->lower[p], profile[p], 6e-3);
+        assert_close_rel(res->upper[p] - res->best[p], profile[p], 6e-3);
+    }
+    sd_calib_free(res);
+    ld_close(&k);
+
+    cr_run *r = cr_new("calibrate-mdl");
+    assert_non_null(r);
+    cr_put(cr_path(r, "ld.mdl", 0), ld_mdl);
+    ld_data(cr_path(r, "data.csv", 0));
+    cr_put(cr_path(r, "ld.vpd", 0), "*C\nlevel|measured level/2\n");
+    cr_put(cr_path(r, "ld.voc", 0), ":SENSITIVITY=PAYOFF_VALUE=4\n:FRACTIONAL_TOLERANCE=1e-9\n"
+                                    "10 <= initial level = 80 <= 200\n0.1 <= rate = 3.6 <= 10\n");
+    r->cwd = r->dir;
+    CR_DO(r, cr_binary(), "calibrate", "ld.mdl", "--data", "data.csv", "--payoff", "ld.vpd",
+          "--control", "ld.voc", "--jobs", "2", "-o", "out");
+    cr_expect(r, 0, "");
+    char *out = cr_slurp(cr_path(r, "out/result.out", 0));
+    assert_non_null(out);
+    const char *l0 = strstr(out, "initial level = "), *rate = strstr(out, "\nrate = ");
+    assert_non_null(l0);
+    assert_non_null(rate);
+    assert_close(atof(l0 + 16), 100, 1e-5);
+    assert_close(atof(rate + 8), 3, 1e-5);
+    free(out);
+    /* calibrated.xmile is XMILE, and runs to 100 - 3 t */
+    char *model = cr_slurp(cr_path(r, "out/calibrated.xmile", 0));
+    assert_non_null(model);
+    assert_non_null(strstr(model, "<xmile"));
+    free(model);
+    CR_DO(r, cr_binary(), "run", "out/calibrated.xmile", "-o", "run.csv");
+    cr_expect(r, 0, NULL);
+    char *run = cr_slurp(cr_path(r, "run.csv", 0));
+    assert_non_null(run);
+    const char *row = strstr(run, "\n0,"), *last = strstr(run, "\n10,");
+    assert_non_null(row);
+    assert_non_null(last);
+    assert_close(atof(row + 3), 100, 1e-5);
+    assert_close(atof(last + 4), 70, 1e-4);
+    free(run);
+    char *mdl = cr_slurp(cr_path(r, "ld.mdl", 0));
+    assert_non_null(mdl);
+    assert_string_equal(mdl, ld_mdl);
+    free(mdl);
+    assert_int_equal(cr_free(r), 0);
+}
+
 /* simple calibrate: the folder's files, a calibrated model that runs, exit statuses. */
 static void test_command(void **state)
 {
@@ -630,7 +721,7 @@ int main(void)
         cmocka_unit_test(test_boundary), cmocka_unit_test(test_validity),
         cmocka_unit_test(test_file_errors), cmocka_unit_test(test_payoff),
         cmocka_unit_test(test_synthetic), cmocka_unit_test(test_recovery),
-        cmocka_unit_test(test_command),
+        cmocka_unit_test(test_mdl),      cmocka_unit_test(test_command),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
