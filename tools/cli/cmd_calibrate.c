@@ -355,16 +355,20 @@ static void cal_print(const char *model, const sd_voc *c, const sd_fit *f,
     if (r->have_intervals)
         printf("  %14s   %14s", "lower", "upper");
     printf("\n");
+    int cut = 0;
     for (int i = 0; i < c->nparams; i++) {
         printf("  %-*s  %14.8g", width, c->params[i].name, r->best[i]);
-        if (r->have_intervals)
+        int at = r->best_at[i] != SD_AT_INSIDE;
+        if (r->have_intervals) {
             printf("  %14.8g%s  %14.8g%s", r->lower[i], r->lower_at[i] ? "*" : " ", r->upper[i],
-                   r->upper_at[i] ? "*" : " ");
-        if (r->best_at[i] != SD_AT_INSIDE)
+                   r->upper_at[i] ? "*" : at ? " " : "");
+            cut |= r->lower_at[i] || r->upper_at[i];
+        }
+        if (at)
             printf("  best at the %s", cal_at(r->best_at[i]));
         printf("\n");
     }
-    if (r->have_intervals)
+    if (cut) /* the footnote only where a mark needs it */
         printf("  (* the payoff had not fallen so far at the bound: the interval is cut "
                "there)\n");
     if (v) {
