@@ -7,7 +7,8 @@
  *                inverse information's diagonal (profile) or 2 / sqrt of the information's
  *                diagonal (fixed), computed here from the data's times
  *   boundary     the rate bounded below its true value: found on the bound and said so, the
- *                level then the least-squares one for that rate
+ *                level then the least-squares one for that rate, the payoff and the
+ *                interval's free end those of the closed form, the other end the bound
  *   validity     MAX(level) <= 105 and FINAL(level) >= 60 give L0 in [90, 105] and r <= 4
  *   files        payoff and control files' errors at FILE:LINE:COLUMN
  *   payoff       missing cells, data between the steps and the weighted errors, by hand
@@ -217,6 +218,10 @@ static void test_boundary(void **state)
         ld_case k;
         ld_open(&k, voc, 1);
         sd_calib_result *r = ld_calibrate(&k, (sd_optimizer)alg, SD_INTERVALS_PROFILE);
+        print_message("%s, rate <= 2.5: L0 %.12g, r %.12g (%s), payoff %.6g, rate's interval "
+                      "[%.8g, %.8g]\n", sd_optimizer_name((sd_optimizer)alg), r->best[0],
+                      r->best[1], r->best_at[1] == SD_AT_UPPER ? "on its upper bound" : "inside",
+                      r->payoff, r->lower[1], r->upper[1]);
         /* r on its bound 2.5; then L0 = mean(y + 2.5 t) = L0 - 0.5 mean(t) = 97.5 */
         assert_int_equal(r->best_at[1], SD_AT_UPPER);
         assert_close(r->best[1], 2.5, 1e-6);
@@ -225,6 +230,12 @@ static void test_boundary(void **state)
         /* the rate's interval is cut by its bound above */
         assert_int_equal(r->upper_at[1], SD_AT_UPPER);
         assert_close(r->upper[1], 2.5, 0);
+        /* with L0 re-optimised the payoff is -w^2 (r - 3)^2 sum (t - 5)^2 = -440 (r - 3)^2:
+         * -110 at the bound, and 4 below it at r = 3 - sqrt(114 / 440) (a fall within 1 % of
+         * 4 is within 1e-4 of that) */
+        assert_close(r->payoff, -110, 1e-6);
+        assert_int_equal(r->lower_at[1], SD_AT_INSIDE);
+        assert_close(r->lower[1], 3 - sqrt(114.0 / 440), 1e-4);
         sd_calib_free(r);
         ld_close(&k);
     }
