@@ -9,6 +9,8 @@
  *   boundary     the rate bounded below its true value: found on the bound and said so, the
  *                level then the least-squares one for that rate, the payoff and the
  *                interval's free end those of the closed form, the other end the bound
+ *   restarts     :MULTIPLE_START=RANDOM: three more searches from points inside the bounds,
+ *                the same for the same :SEED
  *   validity     MAX(level) <= 105 and FINAL(level) >= 60 give L0 in [90, 105] and r <= 4
  *   files        payoff and control files' errors at FILE:LINE:COLUMN
  *   payoff       missing cells, data between the steps and the weighted errors, by hand
@@ -236,6 +238,63 @@ static void test_boundary(void **state)
         assert_close(r->payoff, -110, 1e-6);
         assert_int_equal(r->lower_at[1], SD_AT_INSIDE);
         assert_close(r->lower[1], 3 - sqrt(114.0 / 440), 1e-4);
+        sd_calib_free(r);
+        ld_close(&k);
+    }
+}
+
+/* The first point of each search of a calibration with random restarts, into first
+ * (starts x 2). */
+static void rs_firsts(const sd_calib_result *r, double *first)
+{
+    for (int st = 0; st < r->starts; st++) {
+        first[2 * st] = first[2 * st + 1] = NAN;
+        for (long i = 0; i < r->ntrace; i++)
+            if (r->trace[i * 5 + 1] == st) {
+                first[2 * st] = r->trace[i * 5 + 3];
+                first[2 * st + 1] = r->trace[i * 5 + 4];
+                break;
+            }
+    }
+}
+
+/* :MULTIPLE_START=RANDOM with :RESTART_MAX=3: four searches, the first from the control
+ * file's starts and three from points drawn inside the bounds, each its own in trace.csv; the
+ * optimum found as from one start; the points a function of :SEED alone. */
+static void test_restarts(void **state)
+{
+    (void)state;
+    double first[2][8];
+    for (int run = 0; run < 3; run++) {
+        char voc[400];
+        snprintf(voc, sizeof voc,
+                 ":MULTIPLE_START=RANDOM\n:RESTART_MAX=3\n:SEED=%d\n"
+                 ":FRACTIONAL_TOLERANCE=1e-10\n:MAX_ITERATIONS=4000\n"
+                 "10 <= initial level = 80 <= 200\n0.1 <= rate = 3.6 <= 10\n",
+                 run < 2 ? 7 : 8);
+        ld_case k;
+        ld_open(&k, voc, 1);
+        sd_calib_result *r = ld_calibrate(&k, SD_OPTIM_PRAXIS, SD_INTERVALS_FIXED);
+        assert_int_equal(r->starts, 4);
+        assert_close(r->best[0], ld_l0, 1e-6);
+        assert_close(r->best[1], ld_r, 1e-6);
+        double f[8];
+        rs_firsts(r, f);
+        assert_close(f[0], 80, 0);
+        assert_close(f[1], 3.6, 0);
+        for (int st = 1; st < 4; st++) {
+            print_message("seed %d, restart %d from L0 %.6g, r %.6g\n", run < 2 ? 7 : 8, st,
+                          f[2 * st], f[2 * st + 1]);
+            assert_true(f[2 * st] >= 10 && f[2 * st] <= 200);
+            assert_true(f[2 * st + 1] >= 0.1 && f[2 * st + 1] <= 10);
+            assert_true(f[2 * st] != f[2 * st - 2]); /* each restart a point of its own */
+        }
+        if (run < 2)
+            memcpy(first[run], f, sizeof f);
+        if (run == 1) /* the same seed, the same points */
+            assert_memory_equal(first[0], first[1], sizeof f);
+        if (run == 2) /* another seed, other points */
+            assert_true(f[2] != first[0][2] && f[4] != first[0][4]);
         sd_calib_free(r);
         ld_close(&k);
     }
@@ -729,7 +788,8 @@ int main(void)
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_exact),    cmocka_unit_test(test_intervals),
-        cmocka_unit_test(test_boundary), cmocka_unit_test(test_validity),
+        cmocka_unit_test(test_boundary), cmocka_unit_test(test_restarts),
+        cmocka_unit_test(test_validity),
         cmocka_unit_test(test_file_errors), cmocka_unit_test(test_payoff),
         cmocka_unit_test(test_synthetic), cmocka_unit_test(test_recovery),
         cmocka_unit_test(test_mdl),      cmocka_unit_test(test_command),
