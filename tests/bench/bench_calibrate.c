@@ -9,8 +9,9 @@
  * damping trade off; the weight and the base mounts' stiffness), so a seed that misses tends
  * to miss two or three. The test suite runs seed 2 alone (test_calibrate's test_recovery): the
  * twenty cost about twenty times its 5 s of processor time.
- * Native code goes to a fresh cache folder of the bench's own.
- * Usage: bench_calibrate [-n SEEDS] [-j THREADS]. Exits 1 when a calibration fails or the
+ * Native code goes to a fresh cache folder of the bench's own, which must end with two objects:
+ * one for the records' runs, one that every run of every calibration shares.
+ * Usage: bench_calibrate [-n SEEDS] [-j THREADS]. Exits 1 when a calibration fails or a
  * target is missed. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -47,6 +48,20 @@ static void remove_cache(const char *dir)
         closedir(dp);
     }
     rmdir(dir);
+}
+
+/* Compiled objects in the cache folder. */
+static int count_objects(const char *dir)
+{
+    int n = 0;
+    DIR *dp = opendir(dir);
+    for (struct dirent *e; dp && (e = readdir(dp)) != NULL;) {
+        size_t len = strlen(e->d_name);
+        n += len > 3 && strcmp(e->d_name + len - 3, ".so") == 0;
+    }
+    if (dp)
+        closedir(dp);
+    return n;
 }
 
 int main(int argc, char **argv)
@@ -126,7 +141,13 @@ int main(int argc, char **argv)
         printf("calibration: %.0f runs and %.1f s processor (%.1f s wall) a seed, %.2f ms of "
                "processor a run\n", (double)runs / seeds, cpu / seeds, wall / seeds,
                1e3 * cpu / (double)runs);
-        status = met ? 0 : 1;
+        /* the records' runs, all on the truth, share one object; every run of every
+         * calibration, the searched constants not compiled in, shares the other */
+        int objects = count_objects(cache);
+        printf("calibration: compiled objects %d (target 2: one for the records, one for all "
+               "%ld runs of the calibrations: %s)\n", objects, runs,
+               objects == 2 ? "met" : "MISSED");
+        status = met && objects == 2 ? 0 : 1;
     }
     rc_close(&k);
     sd_diags_free(d);
