@@ -335,12 +335,18 @@ static void cal_print(const char *model, const sd_voc *c, const sd_fit *f,
                       const sd_calib_result *r, const sd_constraints *k,
                       const sd_validity_result *v, const char *dir, const cal_args *a)
 {
-    printf("%s: %s, %d parameter%s, %ld data points; payoff %.10g at the start, %.10g at the "
-           "best after %ld simulations (%d search%s%s) -> %s/\n",
-           model, c->optimize ? sd_optimizer_name((sd_optimizer)a->optimizer) : "no search",
-           c->nparams, c->nparams == 1 ? "" : "s", sd_fit_points(f), r->start_payoff,
-           r->payoff, r->simulations, r->starts, r->starts == 1 ? "" : "es",
-           r->converged ? "" : ", stopped at :MAX_ITERATIONS", dir);
+    if (c->optimize)
+        printf("%s: %s, %d parameter%s, %ld data points; payoff %.10g at the start, %.10g at "
+               "the best after %ld simulations (%d search%s%s) -> %s/\n",
+               model, sd_optimizer_name((sd_optimizer)a->optimizer), c->nparams,
+               c->nparams == 1 ? "" : "s", sd_fit_points(f), r->start_payoff, r->payoff,
+               r->simulations, r->starts, r->starts == 1 ? "" : "es",
+               r->converged ? "" : ", stopped at :MAX_ITERATIONS", dir);
+    else /* :OPTIMIZER=OFF: the starting values, as they are */
+        printf("%s: no search (:OPTIMIZER=OFF), %d parameter%s, %ld data points; payoff %.10g "
+               "at the starting values -> %s/\n",
+               model, c->nparams, c->nparams == 1 ? "" : "s", sd_fit_points(f), r->payoff,
+               dir);
     int width = 9;
     for (int i = 0; i < c->nparams; i++) {
         int w = (int)strlen(c->params[i].name);
