@@ -364,17 +364,6 @@ int sd_outfile_close(sd_outfile *o, int keep, sd_diags *d)
     return rc;
 }
 
-int sd_outfile_same_file(const char *out, const char *in, sd_diags *d)
-{
-    struct stat a, b;
-    if (fl_std_fd(out) >= 0 || stat(out, &a) != 0 || stat(in, &b) != 0)
-        return 0;
-    if (a.st_dev != b.st_dev || a.st_ino != b.st_ino || !S_ISREG(a.st_mode))
-        return 0;
-    sd_diags_add(d, out, 0, 0, "is the input %s: refused (it would be overwritten)", in);
-    return -1;
-}
-
 int sd_write_file(const char *path, const void *data, size_t len, sd_diags *d)
 {
     sd_outfile *o = sd_outfile_open(path, d);

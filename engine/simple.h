@@ -105,10 +105,6 @@ FILE *sd_outfile_stream(const sd_outfile *o);
 /* Closes and frees o. SD_OK, or SD_EIO (in d) when a write or putting the file in place
  * failed. What was written through (standard output, a pipe) cannot be taken back. */
 int sd_outfile_close(sd_outfile *o, int keep, sd_diags *d);
-/* -1 with "OUT: error: is the input IN: refused" in d when the output out is the existing
- * regular file in (the same file by any name), else 0: a program refuses to write over what
- * it reads before it starts. */
-int sd_outfile_same_file(const char *out, const char *in, sd_diags *d);
 /* The len bytes at data as the file path, through sd_outfile. SD_OK or SD_EIO. */
 int sd_write_file(const char *path, const void *data, size_t len, sd_diags *d);
 

@@ -260,7 +260,7 @@ static void test_write_killed(void **state)
         if (!o)
             _exit(3);
         for (int i = 0; i < 100000; i++)
-            fprintf(sd_outfile_stream(o), "%d,%d\n", i, i * i);
+            fprintf(sd_outfile_stream(o), "%d,%ld\n", i, (long)i * i);
         fflush(sd_outfile_stream(o));
         raise(SIGKILL);
         _exit(4);
