@@ -1403,7 +1403,7 @@ static void mdl_read_entry(mdl_reader *r, const mdl_entry *en)
     } else if (op == LX_LPAREN) {
         d = mdl_new_def(r, MDL_LOOKUP, name, name_off);
         if (d) {
-            int end;
+            int end = en->eq_end; /* a table that fails says so and sets no end */
             d->gf = mdl_table(r, op_at, en->eq_end, name, &end, &d->get);
             end = mdl_skip(r->text, end, en->eq_end);
             if (d->gf && end < en->eq_end)
