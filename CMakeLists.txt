@@ -1,11 +1,13 @@
 # SIMPLE: XMILE system-dynamics interpreter and the SIMPLE shock-mount template.
 #
-# Three libraries on the engine, each with one public header and nothing else visible:
+# Four libraries, three of them on the first, each with one public header and nothing else visible:
 #   simple_engine   engine/ and blocks/: the interpreter; engine/simple.h
 #   simple_shock    shock/ and mountlib/: the shock toolkit; shock/shock.h (built on simple.h)
 #   simple_studies  studies/: many runs of one model; studies/studies.h (built on simple.h)
-# and the `simple` command (tools/cli/) on them. -DSIMPLE_SHOCK=OFF and -DSIMPLE_STUDIES=OFF
-# leave out a library with its subcommands and tests.
+#   simple_report   report/: plots (PLplot) and HTML reports; report/report.h (on simple.h)
+# and the `simple` command (tools/cli/) on them. -DSIMPLE_SHOCK=OFF, -DSIMPLE_STUDIES=OFF and
+# -DSIMPLE_REPORT=OFF leave out a library with its subcommands and tests; with all three off the
+# engine, its subcommands and its tests build alone.
 cmake_minimum_required(VERSION 3.18)
 project(simple VERSION 0.1.0 LANGUAGES C)
 
@@ -21,6 +23,7 @@ option(SIMPLE_WERROR "Treat warnings as errors (tools/test turns this on)" OFF)
 option(SIMPLE_SHOCK "Build the shock toolkit (shock/, mountlib/), its subcommands and tests" ON)
 option(SIMPLE_STUDIES "Build the studies (studies/), their subcommands and tests" ON)
 option(SIMPLE_WITH_MPI "Build the studies with MPI when it is found" ON)
+option(SIMPLE_REPORT "Build the presentation library (report/), its subcommands and tests" ON)
 add_compile_options(-Wall -Wextra -Wpedantic -Wmissing-prototypes)
 if(SIMPLE_WERROR)
   add_compile_options(-Werror)
@@ -35,7 +38,14 @@ find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+# Vensim's GET XLS and GET DIRECT functions read spreadsheets (engine/sheet.c)
+pkg_check_modules(FREEXL REQUIRED IMPORTED_TARGET freexl)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)
+if(SIMPLE_SHOCK)
+  # the mount design tool's search (mountlib/design.c): COBYLA
+  pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+endif()
 
 find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
 foreach(lib sundials_cvode sundials_kinsol sundials_nvecserial sundials_sunmatrixdense
@@ -82,9 +92,10 @@ add_custom_command(
 add_library(simple_engine_objects OBJECT ${ENGINE_SOURCES} ${BLOCK_SOURCES} ${SIMPLE_ENGINE_ID_H})
 target_include_directories(simple_engine_objects PRIVATE engine blocks ${SUNDIALS_INCLUDE_DIR}
                            ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(simple_engine_objects PRIVATE PkgConfig::LIBXML2 PkgConfig::GSL)
-set(SIMPLE_ENGINE_DEPS PkgConfig::LIBXML2 PkgConfig::GSL Threads::Threads ${SUNDIALS_LIBRARIES}
-    ${CMAKE_DL_LIBS} m)
+target_link_libraries(simple_engine_objects PRIVATE PkgConfig::LIBXML2 PkgConfig::GSL
+                      PkgConfig::FREEXL PkgConfig::LIBZIP)
+set(SIMPLE_ENGINE_DEPS PkgConfig::LIBXML2 PkgConfig::GSL PkgConfig::FREEXL PkgConfig::LIBZIP
+    Threads::Threads ${SUNDIALS_LIBRARIES} ${CMAKE_DL_LIBS} m)
 simple_public_library(simple_engine simple_engine_objects engine/simple.h engine)
 target_link_libraries(simple_engine INTERFACE ${SIMPLE_ENGINE_DEPS})
 # The same objects with every symbol visible, for white-box tests only.
@@ -97,9 +108,10 @@ if(SIMPLE_SHOCK)
   file(GLOB SHOCK_SOURCES CONFIGURE_DEPENDS shock/*.c mountlib/*.c)
   add_library(simple_shock_objects OBJECT ${SHOCK_SOURCES})
   target_include_directories(simple_shock_objects PRIVATE shock mountlib)
-  target_link_libraries(simple_shock_objects PRIVATE simple_engine PkgConfig::GSL)
+  target_link_libraries(simple_shock_objects PRIVATE simple_engine PkgConfig::GSL PkgConfig::NLOPT)
   simple_public_library(simple_shock simple_shock_objects shock/shock.h shock)
-  target_link_libraries(simple_shock INTERFACE simple_engine PkgConfig::GSL Threads::Threads m)
+  target_link_libraries(simple_shock INTERFACE simple_engine PkgConfig::GSL PkgConfig::NLOPT
+                        Threads::Threads m)
 endif()
 
 # The studies (sensitivity, batches): many runs of one model over threads and, when OpenMPI or
@@ -126,13 +138,46 @@ if(SIMPLE_STUDIES)
   endif()
 endif()
 
+# Presentation: plots and reports from results files, on the engine's public face only. PLplot
+# (with its cairo driver, plplot-driver-cairo) draws the plots; only this library links it.
+if(SIMPLE_REPORT)
+  pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
+  if(NOT PLPLOT_FOUND)
+    message(FATAL_ERROR "PLplot not found: tools/setup installs libplplot-dev, or configure "
+                        "with -DSIMPLE_REPORT=OFF to build without plots and reports")
+  endif()
+  # The chart library a report inlines, read when a report is written (Debian's libjs-dygraphs).
+  set(SIMPLE_DYGRAPHS_DIR "/usr/share/javascript/dygraphs"
+      CACHE PATH "Folder of dygraph.min.js and dygraph.min.css (libjs-dygraphs)")
+  file(GLOB REPORT_SOURCES CONFIGURE_DEPENDS report/*.c)
+  add_library(simple_report_objects OBJECT ${REPORT_SOURCES})
+  target_include_directories(simple_report_objects PRIVATE report)
+  target_link_libraries(simple_report_objects PRIVATE simple_engine PkgConfig::PLPLOT)
+  target_compile_definitions(simple_report_objects PRIVATE
+    PR_DYGRAPHS_DIR="${SIMPLE_DYGRAPHS_DIR}")
+  simple_public_library(simple_report simple_report_objects report/report.h report)
+  target_link_libraries(simple_report INTERFACE simple_engine PkgConfig::PLPLOT Threads::Threads
+                        m)
+endif()
+
+# simple_uses(SRC VAR): which of the optional libraries the file SRC is part of, read off its
+# includes: VAR_shock when it includes shock.h, VAR_studies studies.h, VAR_report report.h.
+function(simple_uses src var)
+  file(STRINGS ${src} shock REGEX "^#include \"shock.h\"")
+  file(STRINGS ${src} studies REGEX "^#include \"studies.h\"")
+  file(STRINGS ${src} report REGEX "^#include \"report.h\"")
+  set(${var}_shock ${shock} PARENT_SCOPE)
+  set(${var}_studies ${studies} PARENT_SCOPE)
+  set(${var}_report ${report} PARENT_SCOPE)
+endfunction()
+
 # The command line. Its files that include shock.h are the toolkit's subcommands, those that
-# include studies.h the studies'.
+# include studies.h the studies', those that include report.h the presentation's.
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS tools/cli/*.c)
 foreach(src ${CLI_SOURCES})
-  file(STRINGS ${src} uses_shock REGEX "^#include \"shock.h\"")
-  file(STRINGS ${src} uses_studies REGEX "^#include \"studies.h\"")
-  if((uses_shock AND NOT SIMPLE_SHOCK) OR (uses_studies AND NOT SIMPLE_STUDIES))
+  simple_uses(${src} uses)
+  if((uses_shock AND NOT SIMPLE_SHOCK) OR (uses_studies AND NOT SIMPLE_STUDIES) OR
+     (uses_report AND NOT SIMPLE_REPORT))
     list(REMOVE_ITEM CLI_SOURCES ${src})
   endif()
 endforeach()
@@ -149,14 +194,18 @@ if(SIMPLE_STUDIES)
   target_compile_definitions(simple PRIVATE SIMPLE_STUDIES)
   target_link_libraries(simple PRIVATE simple_studies)
 endif()
+if(SIMPLE_REPORT)
+  target_compile_definitions(simple PRIVATE SIMPLE_REPORT)
+  target_link_libraries(simple PRIVATE simple_report)
+endif()
 
 # Benchmarks (not tests; run by tools/bench).
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS tests/bench/*.c)
 foreach(src ${BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  file(STRINGS ${src} uses_shock REGEX "^#include \"shock.h\"")
-  file(STRINGS ${src} uses_studies REGEX "^#include \"studies.h\"")
-  if((uses_shock AND NOT SIMPLE_SHOCK) OR (uses_studies AND NOT SIMPLE_STUDIES))
+  simple_uses(${src} uses)
+  if((uses_shock AND NOT SIMPLE_SHOCK) OR (uses_studies AND NOT SIMPLE_STUDIES) OR
+     (uses_report AND NOT SIMPLE_REPORT))
     continue()
   endif()
   add_executable(${name} ${src})
@@ -166,6 +215,9 @@ foreach(src ${BENCH_SOURCES})
   endif()
   if(uses_studies)
     target_link_libraries(${name} PRIVATE simple_studies)
+  endif()
+  if(uses_report)
+    target_link_libraries(${name} PRIVATE simple_report)
   endif()
 endforeach()
 
@@ -178,29 +230,28 @@ if(CMOCKA_FOUND)
   add_library(simple_testsupport STATIC ${TEST_SUPPORT})
   target_include_directories(simple_testsupport PUBLIC tests
                              ${CMAKE_BINARY_DIR}/include/engine)
-  target_link_libraries(simple_testsupport PUBLIC PkgConfig::CMOCKA)
+  # xlsx.c writes the workbooks the spreadsheet tests read
+  target_link_libraries(simple_testsupport PUBLIC PkgConfig::CMOCKA PkgConfig::LIBZIP)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/test_*.c)
   foreach(src ${TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     # What a test links follows from what it includes: shock.h, the toolkit; studies.h, the
-    # studies; a header of engine/ or blocks/ other than simple.h, the engine's internals (a
-    # white-box test, which then sees neither); else the engine as any program gets it.
+    # studies; report.h, the presentation library (and png.h, libpng, to read the pictures it
+    # draws); a header of engine/ or blocks/ other than simple.h, the engine's internals (a
+    # white-box test, which then sees no other library); else the engine as any program gets it.
     file(STRINGS ${src} includes REGEX "^#include \"[^\"]+\"")
-    set(uses_shock OFF)
-    set(uses_studies OFF)
+    file(STRINGS ${src} uses_png REGEX "^#include <png.h>")
+    simple_uses(${src} uses)
     set(whitebox OFF)
     foreach(inc ${includes})
       string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" inc "${inc}")
-      if(inc STREQUAL "shock.h")
-        set(uses_shock ON)
-      elseif(inc STREQUAL "studies.h")
-        set(uses_studies ON)
-      elseif(NOT inc STREQUAL "simple.h" AND
-             (EXISTS ${CMAKE_SOURCE_DIR}/engine/${inc} OR EXISTS ${CMAKE_SOURCE_DIR}/blocks/${inc}))
+      if(NOT inc STREQUAL "simple.h" AND
+         (EXISTS ${CMAKE_SOURCE_DIR}/engine/${inc} OR EXISTS ${CMAKE_SOURCE_DIR}/blocks/${inc}))
         set(whitebox ON)
       endif()
     endforeach()
-    if((uses_shock AND NOT SIMPLE_SHOCK) OR (uses_studies AND NOT SIMPLE_STUDIES))
+    if((uses_shock AND NOT SIMPLE_SHOCK) OR (uses_studies AND NOT SIMPLE_STUDIES) OR
+       (uses_report AND NOT SIMPLE_REPORT))
       continue()
     endif()
     add_executable(${name} ${src})
@@ -215,6 +266,13 @@ if(CMOCKA_FOUND)
     endif()
     if(uses_studies)
       target_link_libraries(${name} PRIVATE simple_studies)
+    endif()
+    if(uses_report)
+      target_link_libraries(${name} PRIVATE simple_report)
+    endif()
+    if(uses_png)
+      pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
+      target_link_libraries(${name} PRIVATE PkgConfig::LIBPNG)
     endif()
     target_link_libraries(${name} PRIVATE PkgConfig::CMOCKA Threads::Threads)
     target_compile_definitions(${name} PRIVATE

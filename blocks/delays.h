@@ -13,8 +13,8 @@
 /* arg itself when it is cheap and stateless to read in several places (a number, a plain
  * name), else a reference to a hidden auxiliary computing it once per evaluation (smthn.c). */
 ps_node *bk_dly_once(bk_lower *L, ps_node *arg, const char *what);
-/* The order given as argument i of call (a constant, rounded, at least 1), or -1 after
- * recording an error; fn is the function's name for messages ("SMTHN"). */
+/* The order given as argument i of call (its value at the initial time, rounded, at least 1),
+ * or -1 after recording an error; fn is the function's name for messages ("SMTHN"). */
 int bk_dly_order(bk_lower *L, const ps_node *call, int i, const char *fn);
 /* time/n, the time constant of one of n stages. */
 ps_node *bk_dly_stage_time(bk_lower *L, ps_node *time, int n, const char *what);
@@ -26,8 +26,9 @@ ps_node *bk_dly_smooth_chain(bk_lower *L, ps_node *input, ps_node *time, ps_node
                              const char *what);
 ps_node *bk_dly_delay_chain(bk_lower *L, ps_node *input, ps_node *time, ps_node *init, int n,
                             const char *what);
-/* The trend of input with its own smooth (trend.c); initial may be NULL. */
+/* The trend of input with its own smooth (trend.c), Vensim's (ZIDZ(input - S, ABS(S) * time))
+ * when vensim is 1; initial may be NULL. */
 ps_node *bk_dly_trend(bk_lower *L, ps_node *input, ps_node *time, ps_node *initial,
-                      const char *what);
+                      const char *what, int vensim);
 
 #endif

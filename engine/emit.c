@@ -130,7 +130,9 @@ static int em_find_binding(const cc *c, const em_ctx *x, int dim, int exact_only
 }
 
 /* A map from the elements of dimension `from` to those of `to`, in the model's arena; NULL
- * when they are the same dimension. */
+ * when they are the same dimension, or when every element of `from` is the element at the same
+ * place in `to` (two ranges of the same elements, a subrange of the first ones), so that an
+ * index in one is the index in the other. */
 static const int *em_map(cc_emit *e, int from, int to)
 {
     if (from == to)
@@ -140,9 +142,28 @@ static const int *em_map(cc_emit *e, int from, int to)
     int *map = ar_alloc(c->keep, (size_t)n * sizeof(int));
     if (!map)
         return NULL;
+    int same = n <= c->dims[to].size;
     for (int i = 0; i < n; i++) {
         int ok;
         map[i] = cc_dim_map(c, from, to, i, &ok);
+        same &= map[i] == i;
+    }
+    return same ? NULL : map;
+}
+
+/* A map from the elements of dimension `from` to those of `to` through `via`: from -> via by
+ * a Vensim mapping, via -> to as cc_dim_map says. */
+static const int *em_map_via(cc_emit *e, int from, int via, int to)
+{
+    cc *c = e->c;
+    int n = c->dims[from].size;
+    int *map = ar_alloc(c->keep, (size_t)n * sizeof(int));
+    if (!map)
+        return NULL;
+    for (int i = 0; i < n; i++) {
+        int ok;
+        int k = cc_dim_map(c, from, via, i, &ok);
+        map[i] = k < 0 ? -1 : cc_dim_map(c, via, to, k, &ok);
     }
     return map;
 }
@@ -213,6 +234,16 @@ static int em_subscript(cc_emit *e, const ps_node *ref, const ps_node *s, int di
         }
         if (s->ref_kind == REF_DIM) {
             int b = em_find_binding(c, x, s->ref, 1);
+            int from = s->ref; /* the dimension the binding's index counts in */
+            if (b < 0 && c->vensim) {
+                /* Vensim: a dimension mapped to or from one of the equation's (DimB -> DimC
+                 * in an equation over DimC) stands for the corresponding element */
+                for (int i = x->n - 1; i >= 0 && b < 0; i--)
+                    if (!x->star[i] && cc_dims_mapped(c, x->dim[i], s->ref)) {
+                        b = i;
+                        from = x->dim[i];
+                    }
+            }
             if (b < 0) {
                 em_error(e, s, "dimension '%s' is not one of this equation's", s->raw);
                 return -1;
@@ -226,11 +257,13 @@ static int em_subscript(cc_emit *e, const ps_node *ref, const ps_node *s, int di
             }
             if (x->reg[b] < 0) {
                 t->kind = VM_TERM_FIXED;
-                t->fixed = cc_dim_map(c, s->ref, dim, x->fixed[b], &ok);
+                int k = from == s->ref ? x->fixed[b]
+                                       : cc_dim_map(c, from, s->ref, x->fixed[b], &ok);
+                t->fixed = k < 0 ? -1 : cc_dim_map(c, s->ref, dim, k, &ok);
             } else {
                 t->kind = VM_TERM_REG;
                 t->reg = x->reg[b];
-                t->map = em_map(e, s->ref, dim);
+                t->map = from == s->ref ? em_map(e, s->ref, dim) : em_map_via(e, from, s->ref, dim);
             }
             return 0;
         }
@@ -467,8 +500,10 @@ static void em_gf_call(cc_emit *e, const ps_node *n, const em_ctx *x)
     } else {
         em_expr(e, n->nargs == 2 ? n->args[1] : n->args[0], x);
     }
+    int first = n->num > 0 ? cc_gf_as(c, t, (int)n->num - 1) : tv->gf_first;
+    tv = &c->vars[t];
     if (tv->gf_count <= 1) {
-        em_op(e, area ? VM_GFAREA : VM_LOOKUP, tv->gf_first);
+        em_op(e, area ? VM_GFAREA : VM_LOOKUP, first);
         if (tv->input) /* an input table: its value at rest whatever it is called with */
             em_op(e, VM_REST, tv->rest_k);
         return;
@@ -500,7 +535,7 @@ static void em_gf_call(cc_emit *e, const ps_node *n, const em_ctx *x)
             em_op(e, VM_ADD, 0);
         stride *= c->dims[tv->dims[i]].size;
     }
-    em_ins(e, area ? VM_GFAREAD : VM_LOOKUPD, tv->gf_first, 0, tv->gf_count, area ? -2 : -1);
+    em_ins(e, area ? VM_GFAREAD : VM_LOOKUPD, first, 0, tv->gf_count, area ? -2 : -1);
     if (tv->input)
         em_op(e, VM_REST, tv->rest_k);
 }
@@ -554,17 +589,28 @@ static void em_call(cc_emit *e, const ps_node *n, const em_ctx *x)
     }
 }
 
+/* A dimension as a value: the position of the equation's element in it. A dimension the
+ * equation is not over may be reached through one it is over that maps to it (Vensim's
+ * scompany -> company): a fixed element by the mapping, a loop's register when the mapping
+ * keeps the positions. */
 static void em_dim_value(cc_emit *e, const ps_node *n, const em_ctx *x)
 {
     int b = em_find_binding(e->c, x, n->ref, 1);
+    const int *map = NULL;
+    if (b < 0 && (b = em_find_binding(e->c, x, n->ref, 0)) >= 0 && x->reg[b] >= 0 &&
+        (map = em_map(e, x->dim[b], n->ref)) != NULL)
+        b = -1; /* a register through a mapping that moves the elements: not computed */
     if (b < 0) {
         em_error(e, n, "dimension '%s' is not one of this equation's", n->raw);
         return;
     }
-    if (x->reg[b] < 0)
-        em_op(e, VM_CONST, cc_const(e->c, x->fixed[b] + 1));
-    else
+    if (x->reg[b] < 0) {
+        int ok, at = x->dim[b] == n->ref ? x->fixed[b]
+                                         : cc_dim_map(e->c, x->dim[b], n->ref, x->fixed[b], &ok);
+        em_op(e, VM_CONST, cc_const(e->c, at + 1));
+    } else {
         em_ins(e, VM_DIMIDX, 0, x->reg[b], 0, 1);
+    }
 }
 
 static void em_expr(cc_emit *e, const ps_node *n, const em_ctx *x)
@@ -645,7 +691,7 @@ static void em_base_ctx(const cc_var *v, em_ctx *x)
 /* What follows the value of an equation: its table, the non-negative clamp, the store. */
 static void em_finish_value(cc_emit *e, const cc_var *v, int element, int loop)
 {
-    if (v->gf_first >= 0) {
+    if (v->gf_first >= 0 && !(v->gf_plain && loop < 0 && v->gf_plain[element])) {
         if (v->gf_count > 1 && loop >= 0)
             em_ins(e, VM_LOOKUPE, v->gf_first, e->loops[loop].first + e->loops[loop].n, 0, 0);
         else
@@ -681,6 +727,8 @@ static void em_var(cc_emit *e, int idx, int per_step)
             cc_unflatten(c, v, el, idx_of);
             for (int d = 0; d < v->ndims; d++)
                 em_bind(&ex, v->dims[d], -1, idx_of[d]);
+            for (int d = 0; d < q->nover; d++)
+                em_bind(&ex, q->over_dim[d], -1, q->over_idx[d]);
             em_expr(e, q->ast, &ex);
             em_finish_value(e, v, el, -1);
         }

@@ -65,6 +65,10 @@ void cc_inherit_context(cc *c, const bk_lower *L, int h)
             hv->fixidx[i] = idx[i];
         }
         hv->nfix = ov->ndims;
+        for (int i = 0; i < L->eq.nover; i++) {
+            hv->fixdim[hv->nfix] = L->eq.over_dim[i];
+            hv->fixidx[hv->nfix++] = L->eq.over_idx[i];
+        }
     } else {
         for (int i = 0; i < ov->nfix; i++) {
             hv->fixdim[i] = ov->fixdim[i];
@@ -144,6 +148,118 @@ ps_node *bk_binary(bk_lower *L, ps_op op, ps_node *a, ps_node *b)
     n->args[1] = b;
     n->offset = a ? a->offset : 0;
     return n;
+}
+
+int bk_dim_size(bk_lower *L, const ps_node *n)
+{
+    if (!n || n->kind != PS_NAME || n->nargs)
+        return -1;
+    int d = cc_dim_lookup(L->cc, n->name);
+    return d < 0 ? -1 : L->cc->dims[d].size;
+}
+
+ps_node *bk_position(bk_lower *L, const ps_node *n)
+{
+    if (!n || (n->kind != PS_NAME && n->kind != PS_STAR) || n->nargs || !n->name)
+        return NULL;
+    int d = cc_dim_lookup(L->cc, n->name);
+    ps_node *p = d >= 0 ? bk_node(L, PS_NAME, 0) : NULL;
+    if (!p)
+        return NULL;
+    p->name = n->name;
+    p->raw = n->raw;
+    p->offset = n->offset;
+    p->ref = d;
+    p->ref_kind = REF_DIM;
+    return p;
+}
+
+ps_node *bk_call(bk_lower *L, const bk_block *b, ps_node *const *args, int nargs)
+{
+    ps_node *n = bk_node(L, PS_CALL, nargs);
+    if (!n)
+        return NULL;
+    for (int i = 0; i < nargs; i++)
+        n->args[i] = args[i];
+    n->name = b->name;
+    n->raw = b->name;
+    n->offset = nargs ? args[0]->offset : 0;
+    n->ref = cc_fn(L->cc, b);
+    n->ref_kind = REF_BLOCK;
+    return n;
+}
+
+/* The value of n at the initial time, for bk_initial_number; depth bounds the chain of
+ * variables followed. */
+static int cc_fold_initial(cc *c, const char *scope, const ps_node *n, int depth, double *out)
+{
+    if (!n || depth > 64)
+        return 0;
+    double a, b;
+    switch (n->kind) {
+    case PS_NUM: *out = n->num; return 1;
+    case PS_UNARY:
+        if (!cc_fold_initial(c, scope, n->args[0], depth, &a))
+            return 0;
+        *out = n->op == PS_NEG ? -a : n->op == PS_NOT ? (a == 0.0) : a;
+        return 1;
+    case PS_BINARY: {
+        static const int ops[] = {[PS_ADD] = VM_ADD, [PS_SUB] = VM_SUB, [PS_MUL] = VM_MUL,
+                                  [PS_DIV] = VM_DIV, [PS_MOD] = VM_MOD, [PS_POW] = VM_POW,
+                                  [PS_LT] = VM_LT,   [PS_LE] = VM_LE,   [PS_GT] = VM_GT,
+                                  [PS_GE] = VM_GE,   [PS_EQ] = VM_EQ,   [PS_NE] = VM_NE,
+                                  [PS_AND] = VM_AND, [PS_OR] = VM_OR};
+        if (!cc_fold_initial(c, scope, n->args[0], depth, &a) ||
+            !cc_fold_initial(c, scope, n->args[1], depth, &b))
+            return 0;
+        int op = ops[n->op];
+        if (op == VM_MOD && c->vensim)
+            op = VM_REM;
+        *out = vm_binary(op, a, b);
+        return 1;
+    }
+    case PS_IF:
+        if (!cc_fold_initial(c, scope, n->args[0], depth, &a))
+            return 0;
+        return cc_fold_initial(c, scope, n->args[a != 0.0 ? 1 : 2], depth, out);
+    case PS_NAME:
+    case PS_CALL: {
+        if (n->kind == PS_NAME && n->nargs == 0) {
+            char buf[1100];
+            snprintf(buf, sizeof buf, "%s%s", scope, n->name);
+            int v = n->ref_kind == REF_VAR ? n->ref : cc_lookup(c, buf);
+            if (v >= 0) {
+                const cc_var *cv = &c->vars[v];
+                if (cv->ndims || cv->elems || cv->v.kind == MD_GF)
+                    return 0;
+                const ps_node *e = cv->init.ast ? cv->init.ast : cv->eq.ast;
+                return cc_fold_initial(c, cv->scope, e, depth + 1, out);
+            }
+        }
+        if (n->kind == PS_NAME && n->nargs)
+            return 0;
+        const bk_block *blk = cc_block(c, n->name);
+        if (!blk || !blk->eval || n->nargs < blk->min_args || n->nargs > blk->max_args)
+            return 0;
+        double args[16];
+        if (n->nargs > 16)
+            return 0;
+        for (int i = 0; i < n->nargs; i++)
+            if (!cc_fold_initial(c, scope, n->args[i], depth, &args[i]))
+                return 0;
+        const sd_specs *sp = &c->m->specs;
+        bk_ctx ctx = {.time = sp->start, .step_time = sp->start, .dt = sp->dt,
+                      .start = sp->start, .stop = sp->stop, .initial = 1, .official = 1};
+        *out = blk->eval(&ctx, args, n->nargs);
+        return 1;
+    }
+    default: return 0;
+    }
+}
+
+int bk_initial_number(bk_lower *L, const ps_node *expr, double *out)
+{
+    return cc_fold_initial(L->cc, L->cc->vars[L->var].scope, expr, 0, out);
 }
 
 ps_node *bk_hidden_initial(bk_lower *L, ps_node *expr)

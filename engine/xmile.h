@@ -20,12 +20,20 @@ typedef struct {
     int nwide;       /* pairs in wide */
 } xm_pos;
 
-typedef enum { XM_GF_CONTINUOUS = 0, XM_GF_EXTRAPOLATE, XM_GF_DISCRETE } xm_gf_type;
+typedef enum {
+    XM_GF_CONTINUOUS = 0, /* interpolated, held at the ends */
+    XM_GF_EXTRAPOLATE,    /* interpolated, the end segments continued */
+    XM_GF_DISCRETE,       /* the y of the last point at or before x */
+    XM_GF_FORWARD,        /* the y of the first point at or after x (Vensim's LOOKUP FORWARD,
+                             :LOOK FORWARD: data; simple:type="forward" in XMILE) */
+    XM_GF_RAW,            /* the y of a point whose x is exactly x, else Vensim's :NA:
+                             (:RAW: data; simple:type="raw" in XMILE) */
+} xm_gf_type;
 
 /* A graphical function (lookup table). x is always filled: from <xpts>, or spread evenly over
  * <xscale> when the file gives only a scale. */
 typedef struct {
-    xm_gf_type type; /* continuous (clamp at the ends), extrapolate, discrete (step) */
+    xm_gf_type type; /* continuous (clamp at the ends), extrapolate, discrete (step), ... */
     int n;           /* number of points */
     double *x, *y;   /* n points each, x increasing */
     xm_pos pos;      /* the <gf> element */
@@ -39,6 +47,12 @@ typedef struct {
     const char *eqn;       /* equation text, NULL if only a gf */
     xm_pos eqn_pos;        /* where the equation text starts */
     xm_gf *gf;             /* per-element graphical function, or NULL */
+    const char **over;     /* Vensim: the subscripts the equation was written with, one per
+                              dimension of the variable, when one of them is a dimension
+                              (a subrange) other than the variable's own, so that the
+                              equation's "sub1" means this element of sub1; else NULL
+                              (simple:over="sub1, b" in XMILE) */
+    int n_over;            /* entries in over */
 } xm_element;
 
 /* <connect to="..." from="..."/> inside a <module>. */
@@ -121,10 +135,13 @@ typedef struct {
     int n_models;
     xm_macro *macros;
     int n_macros;
+    const char *name;    /* <header><name>, NULL when absent */
     const char *vendor;  /* <header><vendor>, NULL when absent */
     const char *product; /* <header><product>, NULL when absent */
     int invalid_index_nan; /* <options><uses_arrays invalid_index_value="NaN">: an index out of
                               range reads NaN (else 0) */
+    int vensim_syntax;     /* the equations are written in Vensim's syntax (a .mdl file read by
+                              mdl.c); the XMILE reader leaves it 0 */
 } xm_file;
 
 /* Reads an XMILE file. Returns SD_OK with *out filled, SD_EIO when the file cannot be read,
@@ -136,5 +153,13 @@ int xm_read_file(const char *path, ar_arena *a, sd_diags *d, xm_file **out);
 /* The same from memory; name stands for the file in diagnostics. */
 int xm_read_buffer(const char *buf, size_t len, const char *name, ar_arena *a, sd_diags *d,
                    xm_file **out);
+
+/* Any other XML the engine reads (the parts of a spreadsheet, sheet.c), parsed under the same
+ * policy: UTF-8 only, DOCTYPE refused, no entity substituted, no network, libxml2's messages
+ * as diagnostics naming name. The libxml2 tree (the caller frees it with xmlFreeDoc), or NULL
+ * with *rc = SD_EMODEL (reasons in d) or SD_ENOMEM. */
+struct _xmlDoc;
+struct _xmlDoc *xm_parse_xml(const char *buf, size_t len, const char *name, sd_diags *d,
+                             int *rc);
 
 #endif

@@ -134,6 +134,15 @@ static void table_free(table *t)
     free(t->rows);
 }
 
+/* Removes a run's results and the sidecar simple run writes beside them. */
+static void remove_results(const char *path)
+{
+    char meta[800];
+    snprintf(meta, sizeof meta, "%s.meta", path);
+    unlink(path);
+    unlink(meta);
+}
+
 /* Runs the teacup with extra arguments into out/NAME and reads the result. */
 static void run_table(const scratch *s, const char *name, char sep, table *t, const char *a1,
                       const char *a2, const char *a3, const char *a4, const char *a5,
@@ -146,7 +155,7 @@ static void run_table(const scratch *s, const char *name, char sep, table *t, co
     cr_do(s->run, SIMPLE_BINARY, NULL, args);
     cr_expect(p, 0, "");
     read_table(out, sep, t);
-    unlink(out);
+    remove_results(out);
 }
 
 /* ---- the teacup by hand: dT/dt = -(T - room) / tau ---- */
@@ -292,7 +301,7 @@ static void test_run_teacup_euler(void **state)
     mode_t mask = umask(0);
     umask(mask);
     assert_int_equal(st.st_mode & 0777, 0666 & ~mask);
-    unlink(out);
+    remove_results(out);
     assert_out_holds(s, "");
     table_free(&t);
 }
@@ -306,7 +315,7 @@ static void test_run_default_output(void **state)
     s->run->cwd = s->out;
     cr_do(s->run, SIMPLE_BINARY, NULL, args);
     cr_expect(p, 0, "");
-    assert_out_holds(s, "teacup.csv\n");
+    assert_out_holds(s, "teacup.csv\nteacup.csv.meta\n"); /* the results and their sidecar */
     char path[700];
     snprintf(path, sizeof path, "%s/teacup.csv", s->out);
     table t;
@@ -338,7 +347,7 @@ static void test_default_output_rule(void **state)
     const char *two[] = {"run", "../model.v2.xmile", "--stop", "1", NULL};
     cr_do(s->run, SIMPLE_BINARY, NULL, two);
     cr_expect(p, 0, "");
-    assert_out_holds(s, ".model.csv\nmodel.v2.csv\n");
+    assert_out_holds(s, ".model.csv\n.model.csv.meta\nmodel.v2.csv\nmodel.v2.csv.meta\n");
     snprintf(path, sizeof path, "%s/.model.csv", s->out);
     table t;
     read_table(path, ',', &t);
@@ -539,7 +548,7 @@ static void test_run_gf(void **state)
     assert_int_equal(t.nrows, 1);
     assert_close(t.rows[0][1], 8, 0);
     table_free(&t);
-    unlink(out);
+    remove_results(out);
     assert_out_holds(s, "");
 }
 
@@ -581,7 +590,7 @@ static void test_run_quoted_names(void **state)
     assert_string_equal(text, "time,\"Cost, per unit\",\"The \"\"best\"\" guess\",Plain\n"
                               "0,2.5,0,1\n1,2.5,2,1\n2,2.5,4,1\n");
     free(text);
-    unlink(out);
+    remove_results(out);
 
     snprintf(out, sizeof out, "%s/q.tsv", s->out);
     RUN(s, "run", "tests/data/cli/quoted_names.xmile", "-o", out);
@@ -589,7 +598,7 @@ static void test_run_quoted_names(void **state)
     text = cr_slurp(out);
     assert_true(starts_with(text, "time\tCost, per unit\t\"The \"\"best\"\" guess\"\tPlain\n"));
     free(text);
-    unlink(out);
+    remove_results(out);
 
     snprintf(out, sizeof out, "%s/q.csv", s->out);
     RUN(s, "run", "tests/data/cli/quoted_names.xmile", "-o", out, "--vars",
@@ -599,7 +608,7 @@ static void test_run_quoted_names(void **state)
     assert_string_equal(text, "time,\"The \"\"best\"\" guess\",Plain,\"Cost, per unit\"\n"
                               "0,0,1,4\n1,2,1,4\n2,4,1,4\n");
     free(text);
-    unlink(out);
+    remove_results(out);
 
     /* Unquoted, the comma splits the name. */
     RUN(s, "run", "tests/data/cli/quoted_names.xmile", "-o", out, "--vars",
@@ -730,6 +739,121 @@ static void test_check(void **state)
     assert_string_equal(p->out, TEACUP ": ok, 4 variables\n" SIR ": ok, 11 variables\n");
 }
 
+/* ---- Vensim models ---- */
+
+#define TEACUP_MDL "models/examples/teacup.mdl"
+
+/* Every subcommand takes a .mdl as it takes XMILE; the Vensim teacup gives the XMILE one's
+ * numbers, its control variables as four more columns. */
+static void test_mdl_commands(void **state)
+{
+    const scratch *s = *state;
+    const cr_run *p = s->run;
+    char a[700], b[700];
+    snprintf(a, sizeof a, "%s/a.csv", s->out);
+    snprintf(b, sizeof b, "%s/b.csv", s->out);
+    RUN(s, "run", TEACUP_MDL, "-o", a, "--vars",
+        "Teacup Temperature,Heat Loss to Room,Room Temperature,Characteristic Time");
+    cr_expect(p, 0, "");
+    RUN(s, "run", TEACUP, "-o", b);
+    cr_expect(p, 0, "");
+    char *ta = cr_slurp(a), *tb = cr_slurp(b);
+    assert_non_null(ta);
+    assert_non_null(tb);
+    assert_string_equal(ta, tb);
+    free(ta);
+    free(tb);
+    RUN(s, "check", TEACUP_MDL);
+    cr_expect(p, 0, "");
+    assert_string_equal(p->out, TEACUP_MDL ": ok, 8 variables\n");
+    RUN(s, "info", TEACUP_MDL);
+    cr_expect(p, 0, "");
+    assert_non_null(strstr(p->out, "  stock  Teacup Temperature [degrees Fahrenheit] = 180\n"));
+    assert_non_null(strstr(p->out, "time: 0 to 30, dt 0.125, save every SAVEPER (= TIME STEP) "
+                                   "minutes, method euler\n"));
+    remove_results(a);
+    remove_results(b);
+    assert_out_holds(s, "");
+    /* --data: a data variable's values from a table; without it, the model's error */
+    char model[700], data[700];
+    snprintf(model, sizeof model, "%s/d.mdl", s->run->dir);
+    snprintf(data, sizeof data, "%s/d.tab", s->run->dir);
+    cr_put(model, "{UTF-8}\nseries ~~|\ntwice= 2 * series ~~|\nFINAL TIME = 2 ~~|\n"
+                  "INITIAL TIME = 0 ~~|\nTIME STEP = 1 ~~|\nSAVEPER = 1 ~~|\n");
+    cr_put(data, "Time\tseries\n0\t1\n2\t5\n");
+    RUN(s, "run", model, "--data", data, "-o", a, "--vars", "twice");
+    cr_expect(p, 0, "");
+    char *t = cr_slurp(a);
+    assert_non_null(t);
+    assert_string_equal(t, "time,twice\n0,2\n1,6\n2,10\n");
+    free(t);
+    remove_results(a);
+    RUN(s, "run", model, "-o", a);
+    char expect[1200];
+    snprintf(expect, sizeof expect,
+             "%s:2:1: error: in 'series': a data variable (no equation) takes its values from "
+             "a data file given with the model (simple run --data FILE), and none was given; or "
+             "give it an equation\n",
+             model);
+    cr_expect(p, 2, expect);
+    assert_out_holds(s, "");
+}
+
+/* simple convert: XMILE that runs to the same bytes of output; -o -; the default name; a model
+ * with errors writes nothing. */
+static void test_convert(void **state)
+{
+    const scratch *s = *state;
+    const cr_run *p = s->run;
+    char xml[700], a[700], b[700];
+    snprintf(xml, sizeof xml, "%s/teacup.xmile", s->out);
+    snprintf(a, sizeof a, "%s/a.csv", s->out);
+    snprintf(b, sizeof b, "%s/b.csv", s->out);
+    RUN(s, "convert", TEACUP_MDL, "-o", xml);
+    char expect[1500];
+    snprintf(expect, sizeof expect, TEACUP_MDL " -> %s\n", xml);
+    cr_expect(p, 0, expect);
+    RUN(s, "run", TEACUP_MDL, "-o", a);
+    cr_expect(p, 0, "");
+    RUN(s, "run", xml, "-o", b);
+    cr_expect(p, 0, "");
+    char *ta = cr_slurp(a), *tb = cr_slurp(b);
+    assert_non_null(ta);
+    assert_non_null(tb);
+    assert_string_equal(ta, tb); /* the same numbers, to the last digit */
+    free(ta);
+    free(tb);
+    remove_results(a);
+    remove_results(b);
+    unlink(xml);
+    RUN(s, "convert", TEACUP_MDL, "-o", "-");
+    cr_expect(p, 0, "");
+    assert_true(starts_with(p->out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"));
+    assert_non_null(strstr(p->out, "<outflow>Heat Loss to Room</outflow>"));
+    /* the default: the model's name with .xmile, in the current folder */
+    char model[700];
+    snprintf(model, sizeof model, "%s/" TEACUP_MDL, SIMPLE_SOURCE_DIR);
+    s->run->cwd = s->out;
+    RUN(s, "convert", model);
+    cr_expect(p, 0, NULL);
+    assert_out_holds(s, "teacup.xmile\n");
+    unlink(xml);
+    /* a model with errors: status 2, its errors, no file */
+    char bad[700];
+    snprintf(bad, sizeof bad, "%s/bad.mdl", s->run->dir);
+    cr_put(bad, "{UTF-8}\nx= y + 1 ~~|\nFINAL TIME = 1 ~~|\nINITIAL TIME = 0 ~~|\n"
+                "TIME STEP = 1 ~~|\n");
+    RUN(s, "convert", bad, "-o", xml);
+    snprintf(expect, sizeof expect, "%s:2:4: error: in 'x': unknown variable 'y'\n", bad);
+    cr_expect(p, 2, expect);
+    assert_out_holds(s, "");
+    RUN(s, "convert", "--help");
+    cr_expect(p, 0, "");
+    assert_true(starts_with(p->out, "usage: simple convert MODEL [-o OUT]\n"));
+    RUN(s, "convert");
+    cr_expect(p, 2, "simple: error: convert: no model given (see simple convert --help)\n");
+}
+
 /* ---- runs that must leave no file ---- */
 
 /* SIGINT during a long run: non-zero exit, no output, no temporary file. */
@@ -795,7 +919,7 @@ static void test_run_keeps_old_output(void **state)
     assert_string_equal(t.header, TEACUP_HEADER);
     assert_int_equal(t.nrows, 9);
     table_free(&t);
-    assert_out_holds(s, "result.csv\n");
+    assert_out_holds(s, "result.csv\nresult.csv.meta\n");
 }
 
 /* An output that cannot be written: exit 2 naming it, and nothing written. */
@@ -838,6 +962,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_info, setup, teardown),
         cmocka_unit_test_setup_teardown(test_info_program, setup, teardown),
         cmocka_unit_test_setup_teardown(test_check, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_mdl_commands, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_convert, setup, teardown),
         cmocka_unit_test_setup_teardown(test_run_interrupted, setup, teardown),
         cmocka_unit_test_setup_teardown(test_run_keeps_old_output, setup, teardown),
         cmocka_unit_test_setup_teardown(test_run_unwritable_output, setup, teardown),

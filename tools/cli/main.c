@@ -13,16 +13,22 @@ static const struct {
     {"check", cmd_check, "parse and compile a model, print every diagnostic"},
     {"info", cmd_info, "variables, evaluation order, stocks; --program for the compiled code"},
     {"modes", cmd_modes, "linearise at the initial state: frequencies, damping, mode shapes"},
+    {"convert", cmd_convert, "write a model (Vensim .mdl or XMILE) as XMILE"},
 #ifdef SIMPLE_SHOCK /* the shock toolkit's */
     {"stiffness", cmd_stiffness, "Eq. 11 effective stiffness of a load-deflection curve and the natural frequency"},
     {"transmissibility", cmd_transmissibility, "ratio of the Fourier transforms of an output and an input"},
     {"srs", cmd_srs, "shock response spectrum of an acceleration record"},
     {"input", cmd_input, "generate or import a shock input record (velocity CSV)"},
     {"mounts", cmd_mounts, "the mount library: list, show, apply, import"},
+    {"design", cmd_design, "a mount layout judged before any shock run; --optimize improves it"},
 #endif
 #ifdef SIMPLE_STUDIES /* the studies' */
     {"sensitivity", cmd_sensitivity, "Monte Carlo runs from a Vensim control file (.vsc)"},
     {"batch", cmd_batch, "every case of a CSV file: peaks and the worst case"},
+#endif
+#ifdef SIMPLE_REPORT /* the presentation's */
+    {"plot", cmd_plot, "plot a results file: PNG, SVG or PDF"},
+    {"report", cmd_report, "one self-contained HTML report of run results"},
 #endif
 };
 
