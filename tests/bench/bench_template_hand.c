@@ -22,9 +22,16 @@
  * The 22-mount case adds 8 more base mounts (type 4) along the bottom edges, 4 more back sway
  * mounts (type 2) and 4 side sway mounts (type 3) on the +-X faces with their CT axis along X.
  *
+ * With RK2 the same physics is also run tuned (bt_, below: principal-axis states, dot
+ * products, search-free curves, loops that vectorise, the points' displacements out of the
+ * stages), the denominator of issue 16's ratio; it must agree with the plain version to 1e-9
+ * relative on the final state, the peaks, the envelope and the CT extremes, and exactly on the
+ * bottoming and topping counts, or the benchmark fails.
+ *
  * Usage: bench_template_hand [-r repeats] [-m euler|rk2|rk4] [-t stop] [-d dt]
  * Prints, per case, the best and median run time of the repeats, steps/s and derivative
- * evaluations/s, and a few results (peak cg acceleration, envelope, bottoming counts).
+ * evaluations/s, a few results (peak cg acceleration, envelope, bottoming counts), then the
+ * tuned version's times and its agreement with the plain one.
  */
 #include "../sixdof_ref.c"
 
@@ -136,6 +143,290 @@ static void bh_case(sx_params *p, int all22, sx_series vs[3], const double *ts, 
     sx_box_corners(p, lx, ly, -zg, lz - zg); /* the cabinet's corners */
 }
 
+/* ---- the same physics, tuned (issue 16, part 3) ----
+ * What makes it fast, each step the plain version's arithmetic up to rounding:
+ *   - the mount states are the principal-axis deflections dm = R d, so an axis's rate is one
+ *     dot product, rate_ik = H_ik . (A V, A w) - G_ik . (u, Omega), with the run's constant
+ *     6-vectors G_ik = (R_k, e_i x R_k) and H_ik = (R_k, s_i x R_k), and the generalised force
+ *     is the one sum of Fm_ik G_ik;
+ *   - the curves are looked up without a search: a bucket grid over the knots, no wider than
+ *     the narrowest segment, gives the segment (at most one step on), with its slope stored;
+ *   - the axes are laid out as arrays (structure of arrays), so the loops over them vectorise;
+ *   - the output points' relative displacements, which no derivative needs, are not states:
+ *     they are linear in the integrals of u, Omega, A V and A w (12 states for any number of
+ *     points), which RK2 integrates as it would the 24 point states, and are formed once a
+ *     step from them, beside the peaks, the envelope and the bottoming counts;
+ *   - input components that are absent for the whole run are not looked up. */
+enum { BT_AXES = 3 * SX_MAX_MOUNTS, BT_BUCKETS = 256, BT_DM = 18 };
+
+typedef struct {
+    int n, nb;                  /* knots; buckets */
+    double d0, inv_h;           /* the grid: bucket of x = (int)((x - d0) * inv_h) */
+    double d[SX_MAX_CURVE];     /* knots */
+    double f[SX_MAX_CURVE];     /* forces at the knots */
+    double slope[SX_MAX_CURVE]; /* of each segment (the first and last extrapolate) */
+    unsigned char seg[BT_BUCKETS]; /* the segment at each bucket's left edge */
+} bt_curve;
+
+typedef struct {
+    int na;                         /* axes: 3 per active mount */
+    double G[6][BT_AXES];           /* body motion -> axis rate; axis force -> (F, M) */
+    double H[6][BT_AXES];           /* base motion (A V, A w) -> axis rate */
+    double sc[BT_AXES], c[BT_AXES]; /* scale factor, damping coefficient */
+    const bt_curve *cv[BT_AXES];    /* the axis's curve */
+    bt_curve curve[SX_NTYPES][3];
+    double m_inv, grav[3], I[3][3], Iinv[3][3], A[3][3], g;
+    int nv, vk[6];                  /* input components given: 0..2 V, 3..5 w */
+    const sx_series *ser[6];
+    double ser_inv_h[6], scale[6];
+    int np;
+    double q[SX_MAX_POINTS][3], sp[SX_MAX_POINTS][3], dp0[SX_MAX_POINTS][3];
+    int nm, loc[SX_MAX_MOUNTS];
+    double stroke_c[SX_MAX_MOUNTS], stroke_t[SX_MAX_MOUNTS];
+    int n;                          /* state: u, Omega, the integrals of u, Omega, A V, A w
+                                     * (BT_DM), then dm */
+    double y0[BT_DM + BT_AXES];     /* the initial state */
+    const sx_model *src;            /* what it was made from (the summary's start) */
+} bt_model;
+
+static void bt_curve_make(bt_curve *b, const sx_curve *c)
+{
+    int n = c->n;
+    double minw = HUGE_VAL;
+    b->n = n;
+    for (int j = 0; j < n; j++) {
+        b->d[j] = c->d[j];
+        b->f[j] = c->f[j];
+        if (j + 1 < n) {
+            b->slope[j] = (c->f[j + 1] - c->f[j]) / (c->d[j + 1] - c->d[j]);
+            minw = fmin(minw, c->d[j + 1] - c->d[j]);
+        }
+    }
+    double span = c->d[n - 1] - c->d[0];
+    int nb = (int)ceil(span / minw);
+    b->nb = nb < 1 ? 1 : nb > BT_BUCKETS ? BT_BUCKETS : nb;
+    b->d0 = c->d[0];
+    b->inv_h = b->nb / span;
+    for (int k = 0, j = 0; k < b->nb; k++) {
+        double x = c->d[0] + k / b->inv_h;
+        while (j < n - 2 && c->d[j + 1] <= x)
+            j++;
+        b->seg[k] = (unsigned char)j;
+    }
+}
+
+/* The force at x on the segment sx_seg picks (below the second knot the first segment, from
+ * the next-to-last knot on the last): the bucket's segment, stepped on while x is past its
+ * right end, which happens at most a few times when buckets are capped. */
+static inline double bt_ld(const bt_curve *b, double x)
+{
+    double u = (x - b->d0) * b->inv_h;
+    int j;
+    if (!(u > 0))
+        j = 0;
+    else if (u >= b->nb)
+        j = b->n - 2;
+    else {
+        j = b->seg[(int)u];
+        while (j < b->n - 2 && x >= b->d[j + 1])
+            j++;
+        if (j > 0 && x < b->d[j]) /* rounding in u: one back */
+            j--;
+    }
+    return b->f[j] + b->slope[j] * (x - b->d[j]);
+}
+
+static void bt_prepare(bt_model *t, const sx_model *m)
+{
+    memset(t, 0, sizeof *t);
+    t->src = m;
+    const sx_params *P = &m->p;
+    for (int ty = 0; ty < SX_NTYPES; ty++)
+        for (int k = 0; k < 3; k++)
+            if (P->ld[ty][k].n >= 2)
+                bt_curve_make(&t->curve[ty][k], &P->ld[ty][k]);
+    t->nm = m->nm;
+    t->na = 3 * m->nm;
+    for (int j = 0; j < m->nm; j++) {
+        const sx_mount *mt = &m->mt[j];
+        t->loc[j] = mt->loc;
+        t->stroke_c[j] = mt->stroke_c;
+        t->stroke_t[j] = mt->stroke_t;
+        for (int k = 0; k < 3; k++) {
+            int a = 3 * j + k;
+            const double *R = mt->R[k];
+            double eR[3], sR[3], dm = 0;
+            sx_cross(mt->e, R, eR);
+            sx_cross(mt->s, R, sR);
+            for (int c = 0; c < 3; c++) {
+                t->G[c][a] = R[c];
+                t->G[3 + c][a] = eR[c];
+                t->H[c][a] = R[c];
+                t->H[3 + c][a] = sR[c];
+                dm += R[c] * m->d0[j][c]; /* the static deflection, principal axes */
+            }
+            t->sc[a] = mt->sc[k];
+            t->c[a] = mt->c[k];
+            t->cv[a] = &t->curve[mt->type][k];
+            t->y0[BT_DM + a] = dm;
+        }
+    }
+    t->n = BT_DM + t->na;
+    t->m_inv = 1 / m->m;
+    t->g = P->g;
+    memcpy(t->grav, m->grav, sizeof t->grav);
+    memcpy(t->I, m->I, sizeof t->I);
+    memcpy(t->Iinv, m->Iinv, sizeof t->Iinv);
+    memcpy(t->A, m->A, sizeof t->A);
+    for (int k = 0; k < 6; k++) {
+        const sx_series *s = k < 3 ? &P->v_series[k] : &P->w_series[k - 3];
+        double scale = k < 3 ? P->input_scale[k] : P->rotation_input_scale[k - 3];
+        if (s->n == 0 || scale == 0)
+            continue;
+        t->vk[t->nv] = k;
+        t->ser[t->nv] = s;
+        t->ser_inv_h[t->nv] = m->ser_inv_h[k / 3][k % 3];
+        t->scale[t->nv] = scale;
+        t->nv++;
+    }
+    t->np = m->np;
+    memcpy(t->q, m->q, sizeof t->q);
+    memcpy(t->sp, m->sp, sizeof t->sp);
+    memcpy(t->dp0, m->dp0, sizeof t->dp0);
+}
+
+/* (A V, A w) at time. */
+static inline void bt_base(const bt_model *t, double time, double b[6])
+{
+    double in[6] = {0, 0, 0, 0, 0, 0};
+    for (int i = 0; i < t->nv; i++) {
+        const sx_series *s = t->ser[i];
+        double v = t->ser_inv_h[i] > 0 ? sx_series_fast(s, time, t->ser_inv_h[i])
+                                       : sx_series_at(s, time);
+        in[t->vk[i]] = v * t->scale[i];
+    }
+    sx_mv(t->A, in, b);
+    sx_mv(t->A, in + 3, b + 3);
+}
+
+static void bt_deriv(const bt_model *t, double time, const double *restrict y,
+                     double *restrict dy)
+{
+    double b[6], Fm[BT_AXES], Fg[6];
+    bt_base(t, time, b);
+    const double *dm = y + BT_DM;
+    double *ddm = dy + BT_DM;
+    const int na = t->na;
+    for (int a = 0; a < na; a++) /* the rates */
+        ddm[a] = t->H[0][a] * b[0] + t->H[1][a] * b[1] + t->H[2][a] * b[2] +
+                 t->H[3][a] * b[3] + t->H[4][a] * b[4] + t->H[5][a] * b[5] -
+                 (t->G[0][a] * y[0] + t->G[1][a] * y[1] + t->G[2][a] * y[2] +
+                  t->G[3][a] * y[3] + t->G[4][a] * y[4] + t->G[5][a] * y[5]);
+    for (int a = 0; a < na; a++)
+        Fm[a] = t->sc[a] * bt_ld(t->cv[a], dm[a]) + t->c[a] * ddm[a];
+    /* the generalised force: six sums side by side, so that no add waits on the one before */
+    double F0 = 0, F1 = 0, F2 = 0, F3 = 0, F4 = 0, F5 = 0;
+    for (int a = 0; a < na; a++) {
+        F0 += Fm[a] * t->G[0][a];
+        F1 += Fm[a] * t->G[1][a];
+        F2 += Fm[a] * t->G[2][a];
+        F3 += Fm[a] * t->G[3][a];
+        F4 += Fm[a] * t->G[4][a];
+        F5 += Fm[a] * t->G[5][a];
+    }
+    Fg[0] = F0, Fg[1] = F1, Fg[2] = F2, Fg[3] = F3, Fg[4] = F4, Fg[5] = F5;
+    for (int k = 0; k < 3; k++)
+        dy[k] = (Fg[k] + t->grav[k]) * t->m_inv;
+    double IOm[3], gyro[3], Mo[3];
+    sx_mv(t->I, y + 3, IOm);
+    sx_cross(y + 3, IOm, gyro);
+    for (int k = 0; k < 3; k++)
+        Mo[k] = Fg[3 + k] - gyro[k];
+    sx_mv(t->Iinv, Mo, dy + 3);
+    for (int k = 0; k < 6; k++) {
+        dy[6 + k] = y[k];     /* the integrals of u and Omega */
+        dy[12 + k] = b[k];    /* of A V and A w */
+    }
+}
+
+/* The row at a step's start from its state and first stage, into the summary as
+ * sx_summary_row takes it (the points' relative displacements formed from the integrals). */
+static void bt_summary_row(const bt_model *t, sx_summary *s, double time, const double *y,
+                           const double *k1, int *inb, int *intp)
+{
+    const double ig = 1 / t->g;
+    for (int k = 0; k < 3; k++) {
+        double a = fabs(k1[k] * ig);
+        if (a > s->peak_cg_acc[k]) {
+            s->peak_cg_acc[k] = a;
+            s->t_peak_cg_acc[k] = time;
+        }
+        s->peak_ang_acc[k] = fmax(s->peak_ang_acc[k], fabs(k1[3 + k]));
+    }
+    const double *Om = y + 3, *X = y + 6, *Th = y + 9, *Dv = y + 12, *Dw = y + 15;
+    for (int j = 0; j < t->np; j++) {
+        double aq[3], oq[3], ooq[3], ws[3], tq[3];
+        sx_cross(k1 + 3, t->q[j], aq);
+        sx_cross(Om, t->q[j], oq);
+        sx_cross(Om, oq, ooq);
+        sx_cross(Dw, t->sp[j], ws);
+        sx_cross(Th, t->q[j], tq);
+        for (int k = 0; k < 3; k++) {
+            double a = fabs((k1[k] + aq[k] + ooq[k]) * ig);
+            double x = t->dp0[j][k] + Dv[k] + ws[k] - X[k] - tq[k];
+            if (a > s->peak_point_acc[j][k])
+                s->peak_point_acc[j][k] = a;
+            if (x > s->point_max[j][k])
+                s->point_max[j][k] = x;
+            if (x < s->point_min[j][k])
+                s->point_min[j][k] = x;
+            if (x > s->env_max[k])
+                s->env_max[k] = x;
+            if (x < s->env_min[k])
+                s->env_min[k] = x;
+        }
+    }
+    for (int j = 0; j < t->nm; j++) {
+        int loc = t->loc[j];
+        double ct = y[BT_DM + 3 * j + SX_CT];
+        if (ct > s->ct_max[loc])
+            s->ct_max[loc] = ct;
+        if (ct < s->ct_min[loc])
+            s->ct_min[loc] = ct;
+        int bo = ct > t->stroke_c[j], tp = ct < -t->stroke_t[j];
+        s->bottoming[loc] += bo && !inb[j];
+        s->topping[loc] += tp && !intp[j];
+        inb[j] = bo;
+        intp[j] = tp;
+    }
+}
+
+/* RK2 (explicit midpoint) for round(t_end / dt) steps, the summary on every row; y receives
+ * the final state. Nothing allocated. */
+static long bt_run(const bt_model *t, double dt, double t_end, double *y, sx_summary *s)
+{
+    double k1[BT_DM + BT_AXES], k2[BT_DM + BT_AXES], ym[BT_DM + BT_AXES];
+    int inb[SX_MAX_MOUNTS] = {0}, intp[SX_MAX_MOUNTS] = {0};
+    const int n = t->n;
+    memcpy(y, t->y0, sizeof(double) * (size_t)n);
+    sx_summary_start(t->src, s);
+    long nsteps = lround(t_end / dt);
+    for (long step = 0;; step++) {
+        double time = (double)step * dt;
+        bt_deriv(t, time, y, k1);
+        bt_summary_row(t, s, time, y, k1, inb, intp);
+        if (step >= nsteps)
+            break;
+        for (int i = 0; i < n; i++)
+            ym[i] = y[i] + dt / 2 * k1[i];
+        bt_deriv(t, time + dt / 2, ym, k2);
+        for (int i = 0; i < n; i++)
+            y[i] += dt * k2[i];
+    }
+    s->steps = nsteps;
+    return nsteps;
+}
+
 static int bh_cmp(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -244,6 +535,62 @@ int main(int argc, char **argv)
         }
         printf("\n  bottoming total %d, topping total %d; max CT %.4f in, min CT %.4f in (m1)\n",
                tb, tt, sum.ct_max[0], sum.ct_min[0]);
+        if (method != SX_RK2) {
+            printf("  tuned: written for RK2 only\n");
+            continue;
+        }
+        /* the tuned version: timed the same way, and its results put beside the plain one's */
+        static bt_model bt;
+        static sx_summary tsum;
+        double yt[BT_DM + BT_AXES], yp[SX_MAX_STATE];
+        bt_prepare(&bt, &m);
+        for (int r = 0; r < repeats; r++) {
+            double t0 = bh_now();
+            bt_run(&bt, dt, stop, yt, &tsum);
+            times[r] = bh_now() - t0;
+        }
+        qsort(times, (size_t)repeats, sizeof(double), bh_cmp);
+        double tbest = times[0], tmed = times[repeats / 2];
+        sx_initial_state(&m, yp);
+        sx_run(&m, method, dt, stop, yp, NULL, NULL, NULL);
+        /* the largest difference, relative to the quantity's size (floor 1e-3: in/s, in, g) */
+        double worst = 0;
+#define BT_CMP(a, b) worst = fmax(worst, fabs((a) - (b)) / fmax(1e-3, fmax(fabs(a), fabs(b))))
+        for (int k = 0; k < 6; k++)
+            BT_CMP(yt[k], yp[k]);
+        for (int j = 0; j < m.nm; j++)
+            for (int k = 0; k < 3; k++) {
+                double dm = 0;
+                for (int c = 0; c < 3; c++)
+                    dm += m.mt[j].R[k][c] * yp[6 + 3 * j + c];
+                BT_CMP(yt[BT_DM + 3 * j + k], dm);
+            }
+        for (int k = 0; k < 3; k++) {
+            BT_CMP(tsum.peak_cg_acc[k], sum.peak_cg_acc[k]);
+            BT_CMP(tsum.env_max[k], sum.env_max[k]);
+            BT_CMP(tsum.env_min[k], sum.env_min[k]);
+            for (int j = 0; j < m.np; j++)
+                BT_CMP(tsum.peak_point_acc[j][k], sum.peak_point_acc[j][k]);
+        }
+        int same_counts = 1;
+        for (int j = 0; j < m.nm; j++) {
+            int loc = m.mt[j].loc;
+            BT_CMP(tsum.ct_max[loc], sum.ct_max[loc]);
+            BT_CMP(tsum.ct_min[loc], sum.ct_min[loc]);
+            same_counts &= tsum.bottoming[loc] == sum.bottoming[loc] &&
+                           tsum.topping[loc] == sum.topping[loc];
+        }
+#undef BT_CMP
+        printf("  tuned     best %.3f ms  median %.3f ms   %.0f ns per step\n", 1e3 * tbest,
+               1e3 * tmed, 1e9 * tbest / (double)steps);
+        printf("  tuned against plain: largest relative difference %.2g (final state, peaks, "
+               "envelope, CT extremes), bottoming and topping counts %s\n", worst,
+               same_counts ? "the same" : "DIFFERENT");
+        if (!(worst <= 1e-9) || !same_counts) {
+            fprintf(stderr, "bench_template_hand: the tuned version disagrees with the plain "
+                            "one\n");
+            return 1;
+        }
     }
     free(ts);
     free(vy);
