@@ -91,6 +91,10 @@ enum {
 /* VM instructions one evaluation of p executes at most (loops counted in full, both arms of
  * every branch): the size of the unrolled program and the interpreter's work per evaluation. */
 double nt_estimate(const sd_model *m, const vm_program *p);
+/* 1 when generating p is sure to pass max_instructions: a program without loops whose
+ * instructions outside every forward jump's span (those the generator executes whatever the
+ * branches turn out to be) number more than max_instructions. */
+int nt_sure_too_big(const vm_program *p, long max_instructions);
 
 /* What a run gives the generator. */
 typedef struct {

@@ -1186,6 +1186,28 @@ double nt_estimate(const sd_model *m, const vm_program *p)
     return total;
 }
 
+int nt_sure_too_big(const vm_program *p, long max_instructions)
+{
+    long sure = 0;
+    int skip_until = 0; /* the spans start in order, so their union is swept by its end */
+    for (int pc = 0; pc < p->n; pc++) {
+        const vm_ins *ins = &p->code[pc];
+        if (ins->op == VM_LOOP || ins->op == VM_NEXT)
+            return 0; /* a loop may be one C loop: counted once, not per element */
+        if (pc >= skip_until)
+            sure++;
+        if (ins->op == VM_CALLSE)
+            pc++; /* its second word, which the generator reads without counting */
+        if (ins->op == VM_JMPF || ins->op == VM_JMP) {
+            if (ins->a <= pc)
+                return 0; /* a jump back: nothing sure */
+            if (ins->a > skip_until)
+                skip_until = ins->a;
+        }
+    }
+    return sure > max_instructions;
+}
+
 /* The largest value each loop register takes, plus one. */
 static void ng_register_sizes(const sd_model *m, int *size)
 {

@@ -650,7 +650,6 @@ static double sim_nt_area(void *sim, int gf, double from, double to)
 }
 
 enum {
-    SIM_NATIVE_MAX = 400000,      /* unrolled VM instructions: the generator stops beyond */
     SIM_NATIVE_MAX_TEXT = 8 << 20, /* bytes of source: gcc would take minutes beyond */
     SIM_JOB_POLL_MS = 20,         /* how often the job looks whether it is cancelled */
 };
@@ -846,6 +845,15 @@ static void sim_attach_native(sd_sim *s)
     s->native_status = NT_SHORT;
     if (mode == SD_NATIVE_AUTO && work < s->native_look)
         return;
+    /* a program the generator is sure to refuse starts no job, which would only take a core
+     * from the run to find that out (a 100 000-stage chain: the first run 1.8 x slower) */
+    if (nt_sure_too_big(&m->flow_prog, SIM_NATIVE_MAX)) {
+        s->native_status = NT_TOO_BIG;
+        if (mode == SD_NATIVE_ON)
+            dg_warning(s->d, m->path, 0, 0, NULL, "native code not used (%s); interpreting",
+                       nt_reason(NT_TOO_BIG));
+        return;
+    }
     if (s->vary && s->vary_dirty)
         sim_vary_closure(s);
     sim_job *j = &s->job;

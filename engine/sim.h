@@ -14,6 +14,10 @@
 #include "model.h"
 #include "native.h"
 
+/* Unrolled VM instructions the generator writes for a run at most: it stops beyond (tests
+ * build a model past it). */
+#define SIM_NATIVE_MAX 400000L
+
 /* Native code made in the background while a run interprets (AUTO, an object not yet in the
  * cache): a thread generates the source, starts the compiler and waits for it; the run takes
  * the code at the next step's start once `ready` says so. The thread reads the run's constants

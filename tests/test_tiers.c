@@ -6,7 +6,8 @@
  * tested mid-run every time rather than whenever the compiler happens to finish.
  *
  * And loops over elements written as C loops (test_loops: every loop, however short), against
- * the interpreter. No timing is checked here: how much faster each tier is, tools/bench says.
+ * the interpreter; and a program the generator is sure to refuse starting no background job
+ * (test_too_big). No timing is checked here: how much faster each tier is, tools/bench says.
  */
 #include "testutil.h"
 
@@ -183,11 +184,93 @@ static void test_loops(void **state)
     free(keep);
 }
 
+/* A chain of n first-order stages as XMILE (as tests/bench/bench_chain.c writes it): stock s_i
+ * with inflow f_i = (a_{i-1} - s_i) / tau, a_i = gain * s_i, a_0 = 1. Malloc'd. */
+static char *tt_chain(long n, size_t *len)
+{
+    size_t cap = 400 + (size_t)n * 400, k = 0;
+    char *b = malloc(cap);
+    assert_non_null(b);
+    k += (size_t)snprintf(b + k, cap - k,
+                          "<xmile version=\"1.0\" xmlns=\"http://docs.oasis-open.org/xmile/ns/"
+                          "XMILE/v1.0\"><header><vendor>t</vendor><product version=\"1\">t"
+                          "</product></header><sim_specs method=\"Euler\"><start>0</start>"
+                          "<stop>1</stop><dt>0.5</dt></sim_specs><model><variables>"
+                          "<aux name=\"tau\"><eqn>2</eqn></aux><aux name=\"gain\"><eqn>0.5"
+                          "</eqn></aux><aux name=\"a_0\"><eqn>1</eqn></aux>");
+    for (long i = 1; i <= n; i++)
+        k += (size_t)snprintf(b + k, cap - k,
+                              "<stock name=\"s_%ld\"><eqn>0</eqn><inflow>f_%ld</inflow></stock>"
+                              "<flow name=\"f_%ld\"><eqn>(a_%ld - s_%ld) / tau</eqn></flow>"
+                              "<aux name=\"a_%ld\"><eqn>gain * s_%ld</eqn></aux>",
+                              i, i, i, i - 1, i, i, i);
+    k += (size_t)snprintf(b + k, cap - k, "</variables></model></xmile>");
+    *len = k;
+    return b;
+}
+
+/* A program the generator is sure to refuse (a 100 000-stage scalar chain, past
+ * SIM_NATIVE_MAX): AUTO starts no background job for it, which would only take a core from
+ * the run to find that out, and says why; the generator itself agrees that it is too big. A
+ * 100-stage chain is not refused. */
+static void test_too_big(void **state)
+{
+    (void)state;
+    const char *saved = getenv("SIMPLE_CACHE_DIR");
+    char *keep = saved ? strdup(saved) : NULL;
+    cr_run *dir = cr_new("big-cache");
+    assert_non_null(dir);
+    assert_int_equal(setenv("SIMPLE_CACHE_DIR", dir->dir, 1), 0);
+    unsetenv("SIMPLE_NATIVE");
+    const long sizes[] = {100000, 100};
+    for (int k = 0; k < 2; k++) {
+        size_t len;
+        char *text = tt_chain(sizes[k], &len);
+        sd_diags *d = sd_diags_new();
+        sd_model *m = NULL;
+        assert_int_equal(sd_model_load_buffer(text, len, "chain.xmile", d, &m), SD_OK);
+        free(text);
+        assert_int_equal(nt_sure_too_big(&m->flow_prog, SIM_NATIVE_MAX), k == 0);
+        sd_sim_options o;
+        sd_sim_options_default(&o);
+        o.native = SD_NATIVE_AUTO;
+        sd_sim *s = sd_sim_new(m, &o, d);
+        assert_non_null(s);
+        s->native_look = 0;
+        assert_int_equal(sd_sim_run(s, NULL, NULL, d), SD_OK);
+        const char *why;
+        sd_sim_native_used(s, &why);
+        if (k == 0) {
+            assert_false(s->job.started);
+            assert_string_equal(why, "the program is too big to compile");
+            /* what the generator says of it */
+            nt_run run = {s->v, &s->ctx, s->gfs, NULL, NULL, s->loop_min};
+            nt_key key;
+            nt_source src;
+            assert_int_equal(nt_key_of(m, &run, &key), 0);
+            assert_int_equal(nt_generate(m, &run, &key, SIM_NATIVE_MAX, &src), NT_TOO_BIG);
+            nt_source_free(&src);
+        } else {
+            assert_true(s->job.started); /* compiling in the background */
+        }
+        sd_sim_free(s);
+        sd_diags_free(d);
+        sd_model_free(m);
+    }
+    assert_int_equal(cr_free(dir), 0);
+    if (keep)
+        setenv("SIMPLE_CACHE_DIR", keep, 1);
+    else
+        unsetenv("SIMPLE_CACHE_DIR");
+    free(keep);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_switch),
         cmocka_unit_test(test_loops),
+        cmocka_unit_test(test_too_big),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
