@@ -374,26 +374,31 @@ static int sim_find_nonfinite(const sd_sim *s)
     return -1;
 }
 
-/* 1 when some value in v[from, to) is NaN or infinite: x - x is 0 for every finite x and NaN
- * otherwise, and a NaN stays in a sum. Eight sums, so that the adds do not wait on each other
- * (the compiler may not reorder one sum of doubles). */
-static int sim_any_nonfinite(const double *v, int from, int to)
+/* The sum of v[i] - v[i] over the ranges [r[2k], r[2k + 1]): 0 when every value there is
+ * finite, NaN otherwise (x - x is 0 for every finite x and NaN else, and a NaN stays in a
+ * sum). Four sums carried across the ranges, so that the adds do not wait on each other (the
+ * compiler may not reorder one sum of doubles), and inline: a small model's few short ranges
+ * cost a few adds each step, not a call and a reduction per range. */
+static inline double sim_nonfinite_sum(const double *v, const int *r, int nr)
 {
-    double a[8] = {0};
-    int i = from;
-    for (; i + 8 <= to; i += 8) {
-        a[0] += v[i] - v[i];
-        a[1] += v[i + 1] - v[i + 1];
-        a[2] += v[i + 2] - v[i + 2];
-        a[3] += v[i + 3] - v[i + 3];
-        a[4] += v[i + 4] - v[i + 4];
-        a[5] += v[i + 5] - v[i + 5];
-        a[6] += v[i + 6] - v[i + 6];
-        a[7] += v[i + 7] - v[i + 7];
+    double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+    for (int k = 0; k < nr; k++) {
+        int i = r[2 * k];
+        const int to = r[2 * k + 1];
+        for (; i + 4 <= to; i += 4) {
+            a0 += v[i] - v[i];
+            a1 += v[i + 1] - v[i + 1];
+            a2 += v[i + 2] - v[i + 2];
+            a3 += v[i + 3] - v[i + 3];
+        }
+        if (i < to)
+            a0 += v[i] - v[i];
+        if (i + 1 < to)
+            a1 += v[i + 1] - v[i + 1];
+        if (i + 2 < to)
+            a2 += v[i + 2] - v[i + 2];
     }
-    for (; i < to; i++)
-        a[0] += v[i] - v[i];
-    return (a[0] + a[1] + a[2] + a[3] + a[4] + a[5] + a[6] + a[7]) != 0.0;
+    return (a0 + a1) + (a2 + a3);
 }
 
 static int sim_check_finite(sd_sim *s, double t)
@@ -403,16 +408,15 @@ static int sim_check_finite(sd_sim *s, double t)
     if (s->native_active && !s->full_check) {
         /* native code: only the values an evaluation changes, and the stocks, can have
          * become non-finite since the full check at the run's start */
-        const int *r = s->native.dyn;
-        for (int k = 0; k < s->native.ndyn; k++)
-            bad_seen |= sim_any_nonfinite(s->v, r[2 * k], r[2 * k + 1]);
-        bad_seen |= sim_any_nonfinite(s->v, m->stock_base, m->stock_base + m->nstocks);
+        const int stocks[2] = {m->stock_base, m->stock_base + m->nstocks};
+        bad_seen = sim_nonfinite_sum(s->v, s->native.dyn, s->native.ndyn) +
+                       sim_nonfinite_sum(s->v, stocks, 1) != 0.0;
     } else if (!s->full_check) {
-        const int *r = s->vm_ranges; /* the interpreter: what its evaluation can change */
-        for (int k = 0; k < s->nvm_ranges; k++)
-            bad_seen |= sim_any_nonfinite(s->v, r[2 * k], r[2 * k + 1]);
+        /* the interpreter: what its evaluation can change */
+        bad_seen = sim_nonfinite_sum(s->v, s->vm_ranges, s->nvm_ranges) != 0.0;
     } else {
-        bad_seen = sim_any_nonfinite(s->v, 0, m->nslots);
+        const int all[2] = {0, m->nslots};
+        bad_seen = sim_nonfinite_sum(s->v, all, 1) != 0.0;
     }
     s->full_check = 0;
     if (!bad_seen)
