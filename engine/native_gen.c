@@ -282,11 +282,21 @@ static int ng_grow(ng_state *g, void **p, int *cap, int n, size_t elem)
 }
 
 /* The generated code is cut into functions of about this many bytes: gcc's time on one
- * function grows faster than its length, on many small ones in proportion to their sum. */
-enum { NG_FUNCTION_BYTES = 12000 };
+ * function grows faster than its length, on many small ones in proportion to their sum. But
+ * a cut makes the next function read from memory what the last held in registers: at 12 KB
+ * the template (350 KB of C, its run's work in one chain) ran 2 x slower; as one function it
+ * compiles in one to two seconds. */
+enum { NG_FUNCTION_BYTES = 512 * 1024 };
 /* A loop over at least this many elements is written as a C loop; a shorter one is unrolled,
- * each element's constants folded into its code. */
-enum { NG_LOOP_MIN = 33 };
+ * each element's constants folded into its code. Below a few hundred elements the unrolled
+ * code still compiles in a second or two, and folding is worth more than the loop: the
+ * template's loops over 22 mounts x 3 axes, as C loops, compute the inactive mounts too and
+ * look their curves up through the engine, and run 2 to 4 x slower (at 33 they did). */
+enum { NG_LOOP_MIN = 256 };
+/* A loop whose elements look up tables of their own is unrolled below this many elements: in
+ * a C loop each lookup is a call into the engine with a search, unrolled it is the table's own
+ * inline function. */
+enum { NG_LOOP_MIN_TABLES = 1024 };
 
 #define NG_EVAL_ARGS "(double *v, const double *r, double time, const nt_env *e)"
 #define NG_PRO_ARGS "(double *v, double *r)"
@@ -990,6 +1000,21 @@ static int ng_cloop(ng_state *g, int pc)
     return next + 1;
 }
 
+/* 1 when the loop starting at p->code[at] looks up each element's own table (LOOKUPE) or a
+ * table chosen by a subscript (LOOKUPD, GFAREAD) before its NEXT. */
+static int ng_loop_has_tables(const vm_program *p, int at)
+{
+    int fn = p->code[at].fn;
+    for (int pc = at + 1; pc < p->n; pc++) {
+        const vm_ins *ins = &p->code[pc];
+        if (ins->op == VM_NEXT && ins->fn == fn)
+            return 0;
+        if (ins->op == VM_LOOKUPE || ins->op == VM_LOOKUPD || ins->op == VM_GFAREAD)
+            return 1;
+    }
+    return 0;
+}
+
 /* Executes instructions from `from` until control reaches `to`. */
 static void ng_run(ng_state *g, int from, int to)
 {
@@ -1104,7 +1129,10 @@ static void ng_run(ng_state *g, int from, int to)
             long iters = 1;
             for (int d = 0; d < l->n; d++)
                 iters *= l->size[d];
-            if (g->loops_ok && iters >= (g->loop_min > 0 ? g->loop_min : NG_LOOP_MIN)) {
+            int least = g->loop_min > 0                   ? g->loop_min
+                        : ng_loop_has_tables(g->p, pc - 1) ? NG_LOOP_MIN_TABLES
+                                                           : NG_LOOP_MIN;
+            if (g->loops_ok && iters >= least) {
                 pc = ng_cloop(g, pc - 1);
                 break;
             }
