@@ -737,11 +737,30 @@ static void test_cli(void **state)
     csv = cr_slurp(cr_path(r, "first.csv", 1));
     assert_non_null(strstr(csv, "m1 deflection ct (in),"));
     free(csv);
+    /* an element of an array the file writes with one equation for all: the array is written
+     * out element by element (sd_xmile_rewrite), and the model read back is the one analysed */
     CR_DO(r, bin, "design", TEMPLATE, "--set", "mount scale factor[base, ct]=2", "-o",
           cr_path(r, "scaled.xmile", 0));
-    assert_int_equal(r->status, 2);
-    assert_non_null(strstr(r->err, "error: design: 'mount scale factor' has no <element "
-                                   "subscript=\"base, ct\"> to replace"));
+    cr_expect(r, 0, "");
+    CR_DO(r, bin, "design", TEMPLATE, "--set", "mount scale factor[base, ct]=2", "-o",
+          cr_path(r, "set.csv", 1));
+    cr_expect(r, 0, "");
+    CR_DO(r, bin, "design", cr_path(r, "scaled.xmile", 0), "-o", cr_path(r, "scaled.csv", 2));
+    cr_expect(r, 0, "");
+    char *set = cr_slurp(cr_path(r, "set.csv", 1));
+    csv = cr_slurp(cr_path(r, "scaled.csv", 2));
+    assert_non_null(set);
+    assert_non_null(csv);
+    assert_string_equal(csv, set);
+    free(set);
+    free(csv);
+    CR_DO(r, bin, "design", TEMPLATE, "-o", cr_path(r, "unscaled.csv", 1));
+    cr_expect(r, 0, "");
+    set = cr_slurp(cr_path(r, "unscaled.csv", 1));
+    csv = cr_slurp(cr_path(r, "scaled.csv", 2));
+    assert_string_not_equal(csv, set); /* the scale factor made a difference to read back */
+    free(set);
+    free(csv);
 
     CR_DO(r, bin, "design", TEMPLATE, "--band", "12-5");
     cr_expect(r, 2, "simple: error: design: --band needs LO-HI in Hz with 0 < LO < HI (e.g. "
