@@ -11,6 +11,9 @@
 
 #include "../engine/parser.h"
 
+/* The buffers of a simulation's blocks that outgrow a fixed state (bk_buffer); sim.c's. */
+typedef struct bk_heap bk_heap;
+
 /* What an evaluator may know of the simulation. Owned by the simulation, never global. */
 typedef struct {
     double time;      /* time of this evaluation (an RK stage's own time) */
@@ -25,6 +28,7 @@ typedef struct {
     int at_rest;      /* 1 while the model is evaluated at rest (the static-equilibrium solve,
                          the linearisation): variables marked simple:input take their rest value */
     void *rng;        /* the simulation's random stream (a gsl_rng *), for random blocks */
+    bk_heap *heap;    /* the simulation's block buffers (bk_buffer); NULL while compiling */
 } bk_ctx;
 
 /* Evaluates the block on nargs already evaluated arguments. */
@@ -33,6 +37,15 @@ typedef double (*bk_eval_fn)(const bk_ctx *ctx, const double *args, int nargs);
  * the start of each run), owned by the simulation. */
 typedef double (*bk_eval_state_fn)(const bk_ctx *ctx, const double *args, int nargs,
                                    double *state);
+
+/* A buffer of at least n doubles for the block call whose state holds the slot *handle (zero
+ * at the start of each run), for a state no fixed size bounds: DELAY's history, a conveyor's
+ * belt. The simulation owns it and keeps it across runs for the same call, so a run like the
+ * last allocates nothing; a larger n grows it, contents kept (new doubles zero). Ask at the
+ * call's first evaluation, before the steps, for what the run needs then, so that the step loop
+ * allocates only when a varying argument needs more. NULL when memory runs out, and while
+ * compiling (no simulation): the block then returns NaN. Implemented in engine/sim.c. */
+double *bk_buffer(const bk_ctx *ctx, double *handle, size_t n);
 
 /* Compiler services for lowering hooks (implemented in engine/compiler.c). */
 typedef struct bk_lower bk_lower;
@@ -58,6 +71,10 @@ ps_node *bk_binary(bk_lower *L, ps_op op, ps_node *a, ps_node *b);
 /* The number of elements of the dimension that n (a name) stands for, or -1 when n names
  * none: Vensim's ELMCOUNT and the array functions that look at a whole vector. */
 int bk_dim_size(bk_lower *L, const ps_node *n);
+/* The variable n names (a name without subscripts or with them, in the scope of the equation
+ * being lowered): how many dimensions it has, their sizes in sizes (at most max of them);
+ * -1 when n names no variable. */
+int bk_var_dims(bk_lower *L, const ps_node *n, int *sizes, int max);
 /* A node whose value is the 1-based position, in the dimension n names, of the element the
  * equation is at (whatever the dialect numbers dimensions used as values by), or NULL when n
  * names no dimension. */

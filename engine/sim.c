@@ -5,6 +5,7 @@
  * PREVIOUS sources. Allocation happens in sd_sim_new only. */
 #include "sim.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -88,6 +89,7 @@ sd_sim *sd_sim_new(const sd_model *m, const sd_sim_options *o, sd_diags *d)
         sd_sim_free(s);
         return NULL;
     }
+    s->ctx.heap = &s->heap;
     s->seed = o->seed;
     s->native_mode = o->native;
     s->native_status = NT_OFF;
@@ -121,6 +123,9 @@ void sd_sim_free(sd_sim *s)
     free(s->own_gfs);
     free(s->gfs);
     free(s->vary);
+    for (int b = 0; b < s->heap.n; b++)
+        free(s->heap.bufs[b].p);
+    free(s->heap.bufs);
     nt_unload(&s->native);
     nt_source_free(&s->native_src);
     free(s->native_run);
@@ -130,13 +135,43 @@ void sd_sim_free(sd_sim *s)
 size_t sd_sim_memory(const sd_sim *s)
 {
     const sd_model *m = s->m;
+    size_t heap = (size_t)s->heap.cap * sizeof *s->heap.bufs;
+    for (int b = 0; b < s->heap.n; b++)
+        heap += (size_t)s->heap.bufs[b].cap * sizeof(double);
     return sizeof *s + 2 * ((size_t)m->nslots + 1) * sizeof(double) +
            ((size_t)m->max_stack + 4) * sizeof(double) +
            (ig_work_size(s->method, m->nstocks) - 1) * sizeof(double) +
-           ((size_t)m->ncommit + (size_t)m->noutputs + 2) * sizeof(double);
+           ((size_t)m->ncommit + (size_t)m->noutputs + 2) * sizeof(double) + heap;
 }
 
 double sd_sim_evaluations(const sd_sim *s) { return s->evals; }
+
+/* ---- buffers of blocks ---- */
+
+/* The slot *handle holds the buffer's number + 1, zero at the start of a run; a run's first
+ * call finds its buffer again by the slot's address, so that runs after the first (studies,
+ * the equilibrium solve's trials) reuse what the first allocated. */
+double *bk_buffer(const bk_ctx *ctx, double *handle, size_t n)
+{
+    bk_heap *h = ctx->heap;
+    if (!h || n > (size_t)INT_MAX)
+        return NULL;
+    int id = (int)*handle - 1;
+    if (id < 0 || id >= h->n || h->bufs[id].owner != handle) {
+        for (id = 0; id < h->n && h->bufs[id].owner != handle; id++)
+            ;
+        if (id == h->n) {
+            if (SD_GROW(h->bufs, h->cap, h->n + 1) != 0)
+                return NULL;
+            h->bufs[h->n++] = (struct sim_buf){handle, NULL, 0};
+        }
+        *handle = id + 1;
+    }
+    struct sim_buf *b = &h->bufs[id];
+    if (SD_GROW(b->p, b->cap, (int)(n ? n : 1)) != 0)
+        return NULL;
+    return b->p;
+}
 
 int sd_sim_set(sd_sim *s, const char *name, double value, sd_diags *d)
 {

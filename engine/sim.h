@@ -12,6 +12,16 @@
 #include "model.h"
 #include "native.h"
 
+/* The buffers blocks ask for (bk_buffer), one per call that needs one: kept across runs. */
+struct bk_heap {
+    struct sim_buf {
+        const double *owner; /* the state slot naming it (its address in v, which never moves) */
+        double *p;           /* the doubles (malloc'd) */
+        int cap;             /* how many */
+    } *bufs;
+    int n, cap;
+};
+
 struct sd_sim {
     const sd_model *m;     /* the compiled model (shared, read-only) */
     double *v;             /* value slots */
@@ -52,6 +62,7 @@ struct sd_sim {
     unsigned char *varying;  /* nslots: declared slots and all that follows from them */
     unsigned char *reach;    /* nvars: scratch of the closure */
     int vary_dirty;        /* a declaration since varying was last computed */
+    bk_heap heap;          /* buffers of blocks whose state has no fixed size (bk_buffer) */
 };
 
 /* The initial state at rest, for analyses that linearise the free model (simple modes): the

@@ -433,6 +433,63 @@ static void test_delay_rerun(void **state)
     tr_free(&r);
 }
 
+/* The history is as long as the delay needs: a delay of 10 time units at DT 0.001 (10 000
+ * steps, ten times what a fixed ring of 1024 samples held) is the input shifted by 10, by
+ * DELAY and by Vensim's DELAY FIXED (as xmutil writes it, once held to 4096 steps),
+ * exactly at each step for TIME^2 and for SIN(TIME) (their samples are read back unchanged),
+ * and the initial value before that. */
+static void test_delay_long(void **state)
+{
+    (void)state;
+    static const char text[] = HEAD SPECS(0, 25, 0.001)
+        VARS(AUX("x", "TIME * TIME") AUX("y", "DELAY(x, 10)") AUX("s", "SIN(TIME)")
+             AUX("z", "DELAY(s, 10, -1)") AUX("f", "DELAY_FIXED(s, 10, -1)"));
+    run_t r;
+    run_text(text, &r);
+    assert_int_equal(r.nrows, 25001);
+    for (int i = 0; i < r.nrows; i++) {
+        double t = r.time[i];
+        int back = i - 10000; /* the row 10 time units earlier */
+        assert_close(tr_at(&r, i, "y"), back >= 0 ? tr_at(&r, back, "x") : 0, 0);
+        assert_close(tr_at(&r, i, "z"), back >= 0 ? tr_at(&r, back, "s") : -1, 0);
+        assert_close(tr_at(&r, i, "f"), back >= 0 ? tr_at(&r, back, "s") : -1, 0);
+        if (back >= 0)
+            assert_close(tr_at(&r, i, "y"), (t - 10) * (t - 10), 1e-9);
+    }
+    tr_free(&r);
+}
+
+/* A delay time that jumps up reaches back into the history: x(t - 12) from time 15 in a run
+ * short enough for the whole history to be kept; in a long run, a jump past what the ring
+ * keeps (4096 steps at least, twice the initial delay) stops the run naming the variable
+ * instead of giving a value from another time. */
+static void test_delay_jump(void **state)
+{
+    (void)state;
+    static const char text[] = HEAD SPECS(0, 30, 0.25)
+        VARS(AUX("x", "1 + 2 * TIME") AUX("T", "2 + STEP(10, 15)") AUX("y", "DELAY(x, T)"));
+    run_t r;
+    run_text(text, &r);
+    for (int i = 0; i < r.nrows; i++) {
+        double t = r.time[i], d = t >= 15 ? 12 : 2;
+        assert_close(tr_at(&r, i, "y"), t >= d ? 1 + 2 * (t - d) : 1, 1e-12);
+    }
+    tr_free(&r);
+
+    static const char lost[] = HEAD SPECS(0, 20, 0.001)
+        VARS(AUX("x", "TIME") AUX("T", "1 + STEP(9, 15)") AUX("y", "DELAY(x, T)"));
+    sd_diags *d = sd_diags_new();
+    sd_model *m = tm_load_buffer(lost, strlen(lost), "test.xmile");
+    sd_sim *s = sd_sim_new(m, NULL, d);
+    assert_non_null(s);
+    assert_int_equal(sd_sim_run(s, NULL, NULL, d), SD_ERUN);
+    assert_int_equal(sd_diags_count(d), 1);
+    assert_non_null(strstr(sd_diags_message(d, 0), "in 'y': value is NaN at time 15"));
+    sd_sim_free(s);
+    sd_model_free(m);
+    sd_diags_free(d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -454,6 +511,8 @@ int main(void)
         cmocka_unit_test(test_delay_ramp),
         cmocka_unit_test(test_delay_rk4),
         cmocka_unit_test(test_delay_rerun),
+        cmocka_unit_test(test_delay_long),
+        cmocka_unit_test(test_delay_jump),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

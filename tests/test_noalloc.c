@@ -108,11 +108,55 @@ static void test_counter_works(void **state)
     free(p);
 }
 
+/* DELAY keeps its history in a buffer of the simulation's (bk_buffer), sized at the initial
+ * time for the delay time then: the steps after that allocate nothing, and a second run of the
+ * same simulation, which reuses the buffer, allocates nothing at all. The delay (5 time units
+ * at DT 0.001) spans more steps than the ring's smallest size. */
+static void test_delay_allocates_at_the_start_only(void **state)
+{
+    (void)state;
+    static const char text[] =
+        "<xmile xmlns=\"http://docs.oasis-open.org/xmile/ns/XMILE/v1.0\" version=\"1.0\">\n"
+        "<header><vendor>SIMPLE tests</vendor></header>\n"
+        "<sim_specs><start>0</start><stop>20</stop><dt>0.001</dt></sim_specs>\n"
+        "<model><variables>\n"
+        "<aux name=\"x\"><eqn>SIN(TIME)</eqn></aux>\n"
+        "<aux name=\"T\"><eqn>5 - TIME / 10</eqn></aux>\n"
+        "<aux name=\"y\"><eqn>DELAY(x, T)</eqn></aux>\n"
+        "</variables></model></xmile>\n";
+    sd_diags *d = sd_diags_new();
+    sd_model *m = NULL;
+    assert_int_equal(sd_model_load_buffer(text, strlen(text), "delay.xmile", d, &m), SD_OK);
+    for (int native = 0; native < 2; native++) {
+        sd_sim_options o;
+        sd_sim_options_default(&o);
+        o.native = native ? SD_NATIVE_ON : SD_NATIVE_OFF;
+        sd_sim *s = sd_sim_new(m, &o, d);
+        assert_non_null(s);
+        long at_first_row = -1;
+        assert_int_equal(sd_sim_run(s, note_first_row, &at_first_row, d), SD_OK);
+        assert_int_equal(allocations - at_first_row, 0);
+        long before = allocations;
+        at_first_row = -1;
+        assert_int_equal(sd_sim_run(s, note_first_row, &at_first_row, d), SD_OK);
+        print_message("  DELAY%s: %ld allocations in a second run\n",
+                      native ? " (native code)" : "", allocations - before);
+        if (!native)
+            assert_int_equal(allocations - before, 0);
+        else
+            assert_int_equal(allocations - at_first_row, 0);
+        sd_sim_free(s);
+    }
+    sd_model_free(m);
+    sd_diags_free(d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_counter_works),
         cmocka_unit_test(test_step_loop_does_not_allocate),
+        cmocka_unit_test(test_delay_allocates_at_the_start_only),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
