@@ -509,6 +509,37 @@ static const char *attr_any_ns(xm_reader *r, xmlNode *n, const char *local)
     return NULL;
 }
 
+/* A name attribute: XMILE writes a line break inside a display name as a backslash and an n
+ * (Stella's "size of one\ntime lynx harvest", drawn on two lines); as a name it is one blank,
+ * so that output columns are headed "size of one time lynx harvest" as Stella heads them.
+ * Equations spell the same name with blanks or underscores, which name the same variable. Two
+ * backslashes are one, as in an equation's quoted name, so that a name that really holds a
+ * backslash before an n (Vensim's "Stock with \n Newline", which simple convert writes with
+ * the backslash doubled) keeps it. */
+static const char *name_attr(xm_reader *r, xmlNode *n, const char *name)
+{
+    const char *s = attr(r, n, name);
+    if (!s || (!strstr(s, "\\n") && !strstr(s, "\\\\")))
+        return s;
+    char *out = need(r, ar_strdup(r->a, s));
+    if (!out)
+        return s;
+    char *w = out;
+    for (const char *p = s; *p; p++) {
+        if (p[0] == '\\' && p[1] == 'n') {
+            *w++ = ' ';
+            p++;
+        } else if (p[0] == '\\' && p[1] == '\\') {
+            *w++ = '\\';
+            p++;
+        } else {
+            *w++ = *p;
+        }
+    }
+    *w = '\0';
+    return out;
+}
+
 static char *content(xm_reader *r, xmlNode *n)
 {
     char *s = take(r, xmlNodeGetContent(n));
@@ -826,7 +857,7 @@ static void read_var(xm_reader *r, xmlNode *n, xm_kind kind, xm_var *v)
     v->kind = kind;
     v->pos = elem_pos(r, n);
     v->non_negative = -1;
-    v->name = attr(r, n, "name");
+    v->name = name_attr(r, n, "name");
     if (!v->name)
         error(r, v->pos, NULL, "<%s> without a name", (const char *)n->name);
     const char *var = v->name;
@@ -889,7 +920,7 @@ static void read_var(xm_reader *r, xmlNode *n, xm_kind kind, xm_var *v)
             for (xmlNode *d = first(c); d; d = next(d)) {
                 if (!is(d, "dim"))
                     continue;
-                const char *dn = attr(r, d, "name");
+                const char *dn = name_attr(r, d, "name");
                 if (!dn)
                     error(r, elem_pos(r, d), var, "<dim> without a name");
                 else
@@ -1015,7 +1046,7 @@ static void read_behavior(xm_reader *r, xmlNode *n, xm_file *f)
 static void read_dim(xm_reader *r, xmlNode *n, xm_dim *dim)
 {
     dim->pos = elem_pos(r, n);
-    dim->name = attr(r, n, "name");
+    dim->name = name_attr(r, n, "name");
     dim->maps_to = attr(r, n, "maps_to");
     if (!dim->name)
         error(r, dim->pos, NULL, "<dim> without a name");
@@ -1025,7 +1056,7 @@ static void read_dim(xm_reader *r, xmlNode *n, xm_dim *dim)
         for (xmlNode *c = first(n); c; c = next(c)) {
             if (!is(c, "elem"))
                 continue;
-            const char *e = attr(r, c, "name");
+            const char *e = name_attr(r, c, "name");
             if (!e) {
                 error(r, elem_pos(r, c), dim->name, "<elem> without a name");
                 e = "";

@@ -74,6 +74,19 @@ static void xw_xml(xw_buf *b, const char *s)
     }
 }
 
+/* A name as an attribute: XML-escaped, and a backslash that the reader would take for the
+ * start of XMILE's line break (before an n) or of a doubled backslash written twice, so that
+ * the name reads back as it is (xmile.c's name_attr). */
+static void xw_name_attr(xw_buf *b, const char *s)
+{
+    for (; s && *s; s++) {
+        if (*s == '\\' && (s[1] == 'n' || s[1] == '\\'))
+            xw_str(b, "\\");
+        char one[2] = {*s, 0};
+        xw_xml(b, one);
+    }
+}
+
 /* The shortest decimal that reads back to x exactly (a whole number without an exponent). */
 static void xw_number(xw_buf *b, double x)
 {
@@ -382,7 +395,7 @@ static void xw_var(xw_doc *w, const xm_var *v, int depth)
     }
     xw_indent(b, depth);
     xw_printf(b, "<%s name=\"", tag);
-    xw_xml(b, v->name);
+    xw_name_attr(b, v->name);
     xw_str(b, "\">\n");
     if (v->n_dims) {
         xw_indent(b, depth + 1);
@@ -390,7 +403,7 @@ static void xw_var(xw_doc *w, const xm_var *v, int depth)
         for (int i = 0; i < v->n_dims; i++) {
             xw_indent(b, depth + 2);
             xw_str(b, "<dim name=\"");
-            xw_xml(b, v->dims[i]);
+            xw_name_attr(b, v->dims[i]);
             xw_str(b, "\"/>\n");
         }
         xw_indent(b, depth + 1);
@@ -502,7 +515,7 @@ int xw_write(const xm_file *f, FILE *out, sd_diags *d)
         for (int i = 0; i < f->n_dims; i++) {
             const xm_dim *dim = &f->dims[i];
             xw_str(&b, "        <dim name=\"");
-            xw_xml(&b, dim->name);
+            xw_name_attr(&b, dim->name);
             xw_str(&b, "\"");
             if (dim->maps_to) {
                 xw_str(&b, " maps_to=\"");
@@ -516,7 +529,7 @@ int xw_write(const xm_file *f, FILE *out, sd_diags *d)
             xw_str(&b, ">\n");
             for (int e = 0; e < dim->size; e++) {
                 xw_str(&b, "            <elem name=\"");
-                xw_xml(&b, dim->elems[e]);
+                xw_name_attr(&b, dim->elems[e]);
                 xw_str(&b, "\"/>\n");
             }
             xw_str(&b, "        </dim>\n");

@@ -210,7 +210,7 @@ static void test_legacy_stmx(void **state)
     const xm_var *area = var(&t.f->models[0], "area");
     assert_string_equal(area->eqn, "1000"); /* written "1000 " */
     assert_string_equal(area->access, "output");
-    const xm_var *k = var(&t.f->models[1], "hares_killed\\nper_lynx");
+    const xm_var *k = var(&t.f->models[1], "hares_killed per_lynx"); /* a line break: a blank */
     assert_non_null(k->gf);
     assert_int_equal(k->gf->n, 11);
     assert_close(k->gf->x[3], 150.00000000000003, 0);
@@ -237,8 +237,9 @@ static void test_modules(void **state)
     assert_string_equal(h->connects[0].from, ".area");
     assert_string_equal(h->connects[2].to, "hares.lynxes");
     assert_string_equal(h->connects[2].from, "lynxes.lynxes");
-    /* the name attribute keeps its backslash-n as written */
-    assert_string_equal(var(&f->models[0], "size of one\\ntime lynx harvest")->access, "output");
+    /* the name attribute's backslash-n, a line break in the drawing, is read as a blank, as
+     * Stella heads the column */
+    assert_string_equal(var(&f->models[0], "size of one time lynx harvest")->access, "output");
     const xm_var *lx = var(&f->models[2], "lynxes");
     assert_int_equal(lx->n_inflows, 1);
     assert_int_equal(lx->n_outflows, 2);
@@ -421,7 +422,7 @@ static void test_arrays_suite(void **state)
 
     if (!read_suite(&t, "tests/special_characters_xmile/test_special_variable_names.xmile"))
         skip();
-    const xm_var *nl = var(&t.f->models[0], "Stock with \\n Newline Character");
+    const xm_var *nl = var(&t.f->models[0], "Stock with   Newline Character"); /* as output.tab heads it */
     assert_string_equal(nl->inflows[0],
                         "\"Flow_w/_division,_lists,_and_INITIAL(construction_functions)\"");
     var(&t.f->models[0], "Aux with $peC!@| characters");
