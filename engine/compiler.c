@@ -566,6 +566,16 @@ static ps_node *cc_lower_node(bk_lower *L, ps_node *n, const cc_lower_env *env)
 {
     if (!n)
         return NULL;
+    if (n->kind == PS_NAME && n->nargs == 0 && n->ref_kind == 0 && n->name &&
+        strcmp(n->name, "self") == 0) {
+        /* XMILE's SELF: the variable whose equation this is (PREVIOUS(SELF, 0), SIZE(SELF)),
+         * bound before the blocks move it into helpers of their own; a variable called Self
+         * is still itself */
+        char buf[1100];
+        snprintf(buf, sizeof buf, "%sself", L->cc->vars[L->var].scope);
+        if (cc_lookup(L->cc, buf) < 0)
+            return cc_name_node(L, L->var, n->offset);
+    }
     for (int i = 0; i < n->nargs; i++) {
         n->args[i] = cc_lower_node(L, n->args[i], env);
         if (!n->args[i])

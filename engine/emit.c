@@ -435,42 +435,83 @@ static void em_reduce_loop(cc_emit *e, const ps_node *arg, const int *dims, int 
     e->next_reg = saved_reg;
 }
 
+/* Accumulates every argument of n (each over its own free dimensions) with op onto the value
+ * on the stack, squared when square is set; returns how many values that was. */
+static double em_reduce_args(cc_emit *e, const ps_node *n, const em_ctx *x, int op, int square)
+{
+    cc *c = e->c;
+    double count = 0;
+    for (int k = 0; k < n->nargs; k++) {
+        const ps_node *arg = n->args[k];
+        int dims[CC_MAXDIMS], nd = 0;
+        em_free_dims(c, arg, x, dims, &nd);
+        double m = 1;
+        for (int i = 0; i < nd; i++)
+            m *= c->dims[dims[i]].size;
+        count += m;
+        if (nd > 0) {
+            em_reduce_loop(e, arg, dims, nd, x, op, square);
+            continue;
+        }
+        em_expr(e, arg, x); /* a scalar argument: no loop */
+        if (square) {
+            em_op(e, VM_DUP, 0);
+            em_op(e, VM_MUL, 0);
+        }
+        em_op(e, op, 0);
+    }
+    return count;
+}
+
 static void em_reduce(cc_emit *e, const ps_node *n, const em_ctx *x)
 {
     cc *c = e->c;
-    const ps_node *arg = n->args[0];
-    int dims[CC_MAXDIMS], nd = 0;
-    em_free_dims(c, arg, x, dims, &nd);
-    double count = 1;
-    for (int i = 0; i < nd; i++)
-        count *= c->dims[dims[i]].size;
+    double count;
     switch (n->ref) {
-    case CC_SIZE: em_op(e, VM_CONST, cc_const(c, count)); return;
+    case CC_SIZE: {
+        /* SIZE of a name alone is all of it, whatever the equation binds: a dimension's
+         * elements (Vensim's ELMCOUNT, which xmutil writes SIZE), a variable's (SIZE(SELF) in
+         * Stella's arrayed equations); with subscripts, the elements they leave free */
+        const ps_node *a = n->args[0];
+        int dims[CC_MAXDIMS], nd = 0;
+        if (a->kind == PS_NAME && a->nargs == 0 && a->ref_kind == REF_DIM)
+            dims[nd++] = a->ref;
+        else if (a->kind == PS_NAME && a->nargs == 0 && a->ref_kind == REF_VAR)
+            for (int i = 0; i < c->vars[a->ref].ndims; i++)
+                dims[nd++] = c->vars[a->ref].dims[i];
+        else
+            em_free_dims(c, a, x, dims, &nd);
+        count = 1;
+        for (int i = 0; i < nd; i++)
+            count *= c->dims[dims[i]].size;
+        em_op(e, VM_CONST, cc_const(c, count));
+        return;
+    }
     case CC_SUM:
     case CC_MEAN:
         em_op(e, VM_CONST, cc_const(c, 0));
-        em_reduce_loop(e, arg, dims, nd, x, VM_ADD, 0);
+        count = em_reduce_args(e, n, x, VM_ADD, 0);
         if (n->ref == CC_MEAN)
             em_op(e, VM_CONSTDIV, cc_const(c, count));
         return;
     case CC_PROD:
         em_op(e, VM_CONST, cc_const(c, 1));
-        em_reduce_loop(e, arg, dims, nd, x, VM_MUL, 0);
+        em_reduce_args(e, n, x, VM_MUL, 0);
         return;
     case CC_MIN:
     case CC_MAX:
         em_op(e, VM_CONST, cc_const(c, n->ref == CC_MIN ? INFINITY : -INFINITY));
-        em_reduce_loop(e, arg, dims, nd, x, n->ref == CC_MIN ? VM_MIN2 : VM_MAX2, 0);
+        em_reduce_args(e, n, x, n->ref == CC_MIN ? VM_MIN2 : VM_MAX2, 0);
         return;
     case CC_STDDEV:
         /* population standard deviation: sqrt((sum x^2 - (sum x)^2 / n) / n) */
         em_op(e, VM_CONST, cc_const(c, 0));
-        em_reduce_loop(e, arg, dims, nd, x, VM_ADD, 0);
+        count = em_reduce_args(e, n, x, VM_ADD, 0);
         em_op(e, VM_DUP, 0);
         em_op(e, VM_MUL, 0);
         em_op(e, VM_CONSTDIV, cc_const(c, count));
         em_op(e, VM_CONST, cc_const(c, 0));
-        em_reduce_loop(e, arg, dims, nd, x, VM_ADD, 1);
+        em_reduce_args(e, n, x, VM_ADD, 1);
         em_op(e, VM_SUB, 0);
         em_op(e, VM_NEG, 0);
         em_op(e, VM_CONSTDIV, cc_const(c, count));
@@ -501,6 +542,20 @@ static void em_gf_call(cc_emit *e, const ps_node *n, const em_ctx *x)
         em_expr(e, n->nargs == 2 ? n->args[1] : n->args[0], x);
     }
     int first = n->num > 0 ? cc_gf_as(c, t, (int)n->num - 1) : tv->gf_first;
+    if (n->num < 0) { /* LOOKUPINV: the table turned round */
+        first = cc_gf_inverse(c, t);
+        if (first < 0) {
+            if (c->vars[t].gf_count > 1)
+                em_error(e, n, "LOOKUPINV needs tables whose y values only rise or only fall; "
+                               "element %d of '%s' does both",
+                         -first, c->vars[t].v.name);
+            else
+                em_error(e, n, "LOOKUPINV needs a table whose y values only rise or only fall; "
+                               "'%s' does both",
+                         c->vars[t].v.name);
+            return;
+        }
+    }
     tv = &c->vars[t];
     if (tv->gf_count <= 1) {
         em_op(e, area ? VM_GFAREA : VM_LOOKUP, first);

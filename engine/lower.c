@@ -158,6 +158,21 @@ int bk_dim_size(bk_lower *L, const ps_node *n)
     return d < 0 ? -1 : L->cc->dims[d].size;
 }
 
+int bk_var_dims(bk_lower *L, const ps_node *n, int *sizes, int max)
+{
+    cc *c = L->cc;
+    if (!n || n->kind != PS_NAME || !n->name)
+        return -1;
+    char buf[1100];
+    snprintf(buf, sizeof buf, "%s%s", c->vars[L->var].scope, n->name);
+    int v = n->ref_kind == REF_VAR ? n->ref : cc_lookup(c, buf);
+    if (v < 0)
+        return -1;
+    for (int i = 0; i < c->vars[v].ndims && i < max; i++)
+        sizes[i] = c->dims[c->vars[v].dims[i]].size;
+    return c->vars[v].ndims;
+}
+
 ps_node *bk_position(bk_lower *L, const ps_node *n)
 {
     if (!n || (n->kind != PS_NAME && n->kind != PS_STAR) || n->nargs || !n->name)
@@ -224,6 +239,28 @@ static int cc_fold_initial(cc *c, const char *scope, const ps_node *n, int depth
         return cc_fold_initial(c, scope, n->args[a != 0.0 ? 1 : 2], depth, out);
     case PS_NAME:
     case PS_CALL: {
+        if (n->kind == PS_CALL && n->name && strcmp(n->name, "size") == 0 && n->nargs == 1 &&
+            n->args[0]->kind == PS_NAME && n->args[0]->nargs == 0 && n->args[0]->name) {
+            /* SIZE of a whole array or dimension (an order of SIZE(stages)), resolved here by
+             * name as lowering comes before resolving */
+            const ps_node *a = n->args[0];
+            char buf[1100];
+            snprintf(buf, sizeof buf, "%s%s", scope, a->name);
+            int v = a->ref_kind == REF_VAR ? a->ref : cc_lookup(c, buf);
+            int d = v < 0 ? cc_dim_lookup(c, a->name) : -1;
+            if (v >= 0 && c->vars[v].ndims) {
+                double count = 1;
+                for (int i = 0; i < c->vars[v].ndims; i++)
+                    count *= c->dims[c->vars[v].dims[i]].size;
+                *out = count;
+                return 1;
+            }
+            if (d >= 0) {
+                *out = c->dims[d].size;
+                return 1;
+            }
+            return 0;
+        }
         if (n->kind == PS_NAME && n->nargs == 0) {
             char buf[1100];
             snprintf(buf, sizeof buf, "%s%s", scope, n->name);

@@ -20,19 +20,29 @@ static int cc_lookup_scoped(const cc *c, const char *scope, const char *canon)
     return cc_lookup(c, buf);
 }
 
+/* The array functions: over the elements of one array argument, or (XMILE 1.0's other form)
+ * over every argument, each one's free dimensions reduced too. MIN and MAX of two arguments
+ * are the blocks min.c and max.c (element by element in an arrayed equation), SIZE takes one
+ * array. VSUM, VPROD, VMIN and VMAX are Vensim's names, as older xmutil versions write them. */
 static int cc_reduction_kind(const char *name, int nargs)
 {
-    if (nargs != 1)
-        return 0;
     static const struct {
         const char *name; /* canonical function name */
         int kind;         /* CC_ reduction */
-    } table[] = {{"sum", CC_SUM},       {"prod", CC_PROD}, {"mean", CC_MEAN}, {"min", CC_MIN},
-                 {"max", CC_MAX},       {"stddev", CC_STDDEV}, {"size", CC_SIZE},
-                 {"vmin", CC_MIN},      {"vmax", CC_MAX}}; /* Vensim's VMIN, VMAX */
+        int two;          /* 1 when the two-argument form is this reduction too */
+    } table[] = {{"sum", CC_SUM, 1},   {"prod", CC_PROD, 1}, {"mean", CC_MEAN, 1},
+                 {"min", CC_MIN, 0},   {"max", CC_MAX, 0},   {"stddev", CC_STDDEV, 1},
+                 {"size", CC_SIZE, 0}, {"vmin", CC_MIN, 1},  {"vmax", CC_MAX, 1},
+                 {"vsum", CC_SUM, 1},  {"vprod", CC_PROD, 1}};
+    if (nargs < 1)
+        return 0;
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
-        if (strcmp(name, table[i].name) == 0)
-            return table[i].kind;
+        if (strcmp(name, table[i].name) == 0) {
+            if (nargs == 1 || (nargs == 2 && table[i].two) ||
+                (nargs > 2 && table[i].kind != CC_SIZE))
+                return table[i].kind;
+            return 0;
+        }
     return 0;
 }
 
@@ -137,6 +147,13 @@ static void cc_resolve_name(cc *c, int var, cc_eq *eq, ps_node *n, int init)
         if (bare) {
             n->name = bare;
             scope = "";
+            /* the control variables, when the file has none (xmutil leaves them out of some
+             * conversions): Vensim's TIME STEP$ is the run's DT, and so on */
+            static const char *const control[][2] = {
+                {"time_step", "dt"}, {"initial_time", "starttime"}, {"final_time", "stoptime"}};
+            for (size_t k = 0; k < sizeof control / sizeof control[0]; k++)
+                if (strcmp(bare, control[k][0]) == 0 && cc_lookup(c, bare) < 0)
+                    n->name = control[k][1];
         }
     }
     int r = cc_lookup_scoped(c, scope, n->name);
@@ -223,7 +240,10 @@ static int cc_resolve_gf_call(cc *c, int var, cc_eq *eq, ps_node *n, int init)
     for (size_t i = 0; r < 0 && i < sizeof variants / sizeof variants[0]; i++)
         if (strcmp(n->name, variants[i].name) == 0 && n->nargs == 2)
             variant = variants[i].type;
-    if (r < 0 && (area || variant >= 0 || (strcmp(n->name, "lookup") == 0 && n->nargs == 2)) &&
+    /* Stella's LOOKUPINV(table, y): the x at which the table gives y */
+    int inverse = r < 0 && n->nargs == 2 && strcmp(n->name, "lookupinv") == 0;
+    if (r < 0 &&
+        (area || variant >= 0 || inverse || (strcmp(n->name, "lookup") == 0 && n->nargs == 2)) &&
         n->args[0]->kind == PS_NAME) {
         ps_node *table = n->args[0];
         int t = cc_lookup_scoped(c, c->vars[var].scope, table->name);
@@ -245,7 +265,7 @@ static int cc_resolve_gf_call(cc *c, int var, cc_eq *eq, ps_node *n, int init)
         table->ref_kind = REF_VAR;
         n->ref = t;
         n->ref_kind = REF_GF;
-        n->num = variant >= 0 ? variant + 1 : 0; /* 0: the table's own type */
+        n->num = inverse ? -1 : variant >= 0 ? variant + 1 : 0; /* 0: the table's own type */
         cc_add_table_dep(c, var, t);
         return 1;
     }
@@ -274,13 +294,35 @@ static void cc_resolve_call(cc *c, int var, cc_eq *eq, ps_node *n, int init)
     if (n->ref_kind == REF_BLOCK) { /* a block's own helper, bound where it was made */
         for (int i = 0; i < n->nargs; i++)
             cc_resolve_node(c, var, eq, n->args[i], init);
+        /* a helper that reads the clock (RAMP FROM TO's TIME) makes its variable vary */
+        const bk_block *b = c->fns[n->ref];
+        if (b->flags & BK_TIME_VARYING)
+            c->vars[var].uses_time_block = 1;
+        if (b->flags & BK_HELD)
+            c->m->held_inputs = 1;
         return;
     }
     if (cc_resolve_gf_call(c, var, eq, n, init))
         return;
     int red = cc_reduction_kind(n->name, n->nargs);
     if (red) {
-        cc_resolve_node(c, var, eq, n->args[0], init);
+        ps_node *a = n->args[0];
+        if (red == CC_SIZE && a->kind == PS_NAME && a->nargs == 0 &&
+            (a->ref_kind == 0 || a->ref_kind == REF_VAR)) {
+            /* SIZE of a whole variable needs its shape, not its value: no dependency, so that
+             * SIZE(SELF) in the variable's own equation is no circular definition */
+            int v = a->ref_kind == REF_VAR ? a->ref
+                                           : cc_lookup_scoped(c, c->vars[var].scope, a->name);
+            if (v >= 0) {
+                a->ref = v;
+                a->ref_kind = REF_VAR;
+                n->ref = red;
+                n->ref_kind = REF_REDUCE;
+                return;
+            }
+        }
+        for (int i = 0; i < n->nargs; i++)
+            cc_resolve_node(c, var, eq, n->args[i], init);
         n->ref = red;
         n->ref_kind = REF_REDUCE;
         return;
