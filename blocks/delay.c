@@ -3,7 +3,8 @@
  * is before the start. Not stocks: a block with per-call state keeping input's history in a
  * buffer of the simulation's (bk_buffer), as long as the delay time needs: sized at the first
  * call for the delay time then (with room to spare), grown when a longer delay time reaches
- * back past it. The input being an argument, a loop through DELAY is a circular definition. */
+ * back past it. Also Stella's HISTORY(x, t), the same history all kept. The input being an
+ * argument, a loop through DELAY is a circular definition. */
 #include "block.h"
 
 #include <math.h>
@@ -55,12 +56,12 @@ static double *dl_sample(double *ring, const double *state, long k)
 /* The ring with room for one more pair, grown when it is full and its oldest pair is still
  * needed at time tau; NULL when memory ran out. */
 static double *dl_make_room(const bk_ctx *ctx, double *state, double *ring, double tau,
-                            double eps)
+                            double eps, int keep)
 {
     long cap = (long)state[DL_CAP], count = (long)state[DL_COUNT];
     if (count < cap)
         return ring;
-    if (count >= 2 && dl_sample(ring, state, 1)[0] <= tau + eps) {
+    if (!keep && count >= 2 && dl_sample(ring, state, 1)[0] <= tau + eps) {
         state[DL_HEAD] = (double)(((long)state[DL_HEAD] + 1) % cap); /* the oldest is done */
         state[DL_COUNT] = (double)(count - 1);
         state[DL_LOST] = 1;
@@ -83,17 +84,20 @@ static double dl_lerp(const double *a, const double *b, double tau)
     return a[1] + (b[1] - a[1]) * ((tau - a[0]) / (b[0] - a[0]));
 }
 
-static double delay_eval(const bk_ctx *ctx, const double *args, int nargs, double *state)
+/* x as it was delay_time ago, init before the start; keep: every sample is kept (HISTORY,
+ * whose time may reach back anywhere), the ring sized for the whole run. */
+static double dl_core(const bk_ctx *ctx, double x, double delay_time, double init, int keep,
+                      double *state)
 {
-    double now = ctx->time, x = args[0], d = args[1] > 0 ? args[1] : 0;
+    double now = ctx->time, d = delay_time > 0 ? delay_time : 0;
     double eps = 1e-6 * ctx->dt; /* sample times are multiples of dt up to rounding */
 
     if (!state[DL_SEEN]) {
-        state[DL_INIT] = nargs > 2 ? args[2] : x;
+        state[DL_INIT] = init;
         state[DL_SEEN] = 1;
         /* twice the steps the delay spans, at least DL_MIN_CAP, no more than the run has */
         double run = ceil((ctx->stop - ctx->start) / ctx->dt) + 4;
-        double steps = isfinite(d) ? 2 * (ceil(d / ctx->dt) + 2) : run;
+        double steps = isfinite(d) && !keep ? 2 * (ceil(d / ctx->dt) + 2) : run;
         double cap = steps > DL_MIN_CAP ? steps : DL_MIN_CAP;
         cap = cap < run ? cap : run;
         state[DL_CAP] = cap < DL_MAX_FIRST ? cap : DL_MAX_FIRST;
@@ -114,7 +118,7 @@ static double delay_eval(const bk_ctx *ctx, const double *args, int nargs, doubl
         if (last && last[0] >= now - eps) {
             last[1] = x; /* the same time again: keep the latest value */
         } else {
-            ring = dl_make_room(ctx, state, ring, isnan(tau) ? now : tau, eps);
+            ring = dl_make_room(ctx, state, ring, isnan(tau) ? now : tau, eps, keep);
             if (!ring) {
                 state[DL_CAP] = 0;
                 return NAN;
@@ -125,7 +129,7 @@ static double delay_eval(const bk_ctx *ctx, const double *args, int nargs, doubl
             state[DL_COUNT] += 1;
         }
     }
-    if (isnan(args[1]))
+    if (isnan(delay_time))
         return NAN;
 
     if (tau < ctx->start - eps)
@@ -159,6 +163,31 @@ static double delay_eval(const bk_ctx *ctx, const double *args, int nargs, doubl
         return a[1];
     return dl_lerp(a, dl_sample(ring, state, hi), tau);
 }
+
+static double delay_eval(const bk_ctx *ctx, const double *args, int nargs, double *state)
+{
+    return dl_core(ctx, args[0], args[1], nargs > 2 ? args[2] : args[0], 0, state);
+}
+
+/* HISTORY(x, t), Stella's (isee's Stella help, Builtins > Special): the value x had at time
+ * t, from the same history as DELAY(x, TIME - t) but all of it kept: x's initial value for a t
+ * before the start, x now for a t at or after the current time, interpolated between steps
+ * as DELAY is. */
+static double history_eval(const bk_ctx *ctx, const double *args, int nargs, double *state)
+{
+    (void)nargs;
+    return dl_core(ctx, args[0], ctx->time - args[1], args[0], 1, state);
+}
+
+const bk_block bk_history = {
+    .name = "history",
+    .min_args = 2,
+    .max_args = 2,
+    .flags = BK_TIME_VARYING,
+    .eval_state = history_eval,
+    .n_state = DL_NSTATE,
+    .synopsis = "HISTORY(x, t): the value x had at time t",
+};
 
 const bk_block bk_delay = {
     .name = "delay",

@@ -67,3 +67,14 @@ const bk_block bk_lookup_forward = {
     .lower = lookup_variant_lower,
     .synopsis = "LOOKUP FORWARD(table, x): the y of the first point of table at or after x",
 };
+
+/* Stella's LOOKUPINV(table, y): the x at which the table gives y. The compiler reads it as
+ * the table turned round (each point's x for its y), interpolated and held at its ends as
+ * the table is; a table whose y values both rise and fall has no such x and is an error. */
+const bk_block bk_lookupinv = {
+    .name = "lookupinv",
+    .min_args = 2,
+    .max_args = 2,
+    .lower = lookup_variant_lower,
+    .synopsis = "LOOKUPINV(table, y): the x at which graphical function table gives y",
+};

@@ -3,7 +3,8 @@
  * every step, an accumulation C of stream * DF starting at initial, and the value
  * (C + stream * DT * DF) * factor, the current step's stream counted at its discount. Both
  * are hidden stocks (under Euler exactly the steps above: DF's net inflow is
- * -DF * discount_rate / (1 + discount_rate * DT)). */
+ * -DF * discount_rate / (1 + discount_rate * DT)). Stella's NPV(stream, discount_rate
+ * [, initial]) is read as the same computation with initial 0 when absent and factor 1. */
 #include "delays.h"
 
 static ps_node *npv_name(bk_lower *L, const char *name)
@@ -32,9 +33,11 @@ static ps_node *npv_lower(bk_lower *L, ps_node *call)
         return NULL;
     }
     bk_stock_define(L, df, bk_num(L, 1), fall);
-    bk_stock_define(L, cum, call->args[2], gain);
+    bk_stock_define(L, cum, call->nargs > 2 ? call->args[2] : bk_num(L, 0), gain);
     ps_node *now = bk_binary(L, PS_MUL, bk_binary(L, PS_MUL, stream, dt), bk_ref(L, df));
-    ps_node *r = bk_binary(L, PS_MUL, bk_binary(L, PS_ADD, bk_ref(L, cum), now), call->args[3]);
+    ps_node *r = bk_binary(L, PS_ADD, bk_ref(L, cum), now);
+    if (call->nargs > 3)
+        r = bk_binary(L, PS_MUL, r, call->args[3]);
     if (!r)
         bk_error(L, call, "out of memory lowering NPV");
     return r;
@@ -42,8 +45,9 @@ static ps_node *npv_lower(bk_lower *L, ps_node *call)
 
 const bk_block bk_npv = {
     .name = "npv",
-    .min_args = 4,
+    .min_args = 2,
     .max_args = 4,
     .lower = npv_lower,
-    .synopsis = "NPV(stream, discount_rate, initial, factor): net present value of stream",
+    .synopsis = "NPV(stream, discount_rate [, initial [, factor]]): net present value of "
+                "stream",
 };

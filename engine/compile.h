@@ -75,6 +75,7 @@ typedef struct {
                                 its place in the list holds another element's table */
     int gf_as[XM_GF_FORWARD + 1]; /* copies of its tables read as another type (Vensim's
                                      LOOKUP FORWARD ...): first index + 1, 0 until made */
+    int gf_inv;            /* its tables turned round, x for y (LOOKUPINV): first index + 1 */
 } cc_var;
 
 typedef struct {
@@ -141,6 +142,10 @@ int cc_add_gf(cc *c, xm_gf *g, int owner);
 const bk_block *cc_block(const cc *c, const char *canon);
 /* The first of variable var's tables read as type (an xm_gf_type), copies made on demand. */
 int cc_gf_as(cc *c, int var, int type);
+/* The first of variable var's tables turned round (each point's x and y swapped, in the order
+ * of the new x), for LOOKUPINV; made on demand. -1 - k when its element k's table (0 for one
+ * table) has y values that both rise and fall, so that no x is the one for a y. */
+int cc_gf_inverse(cc *c, int var);
 /* Records an error at node n of equation eq (n NULL: at the equation's start; eq NULL: at the
  * variable's element in the file). */
 void cc_error_at(cc *c, int var, const cc_eq *eq, const ps_node *n, const char *fmt, ...)

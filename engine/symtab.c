@@ -140,6 +140,47 @@ int cc_gf_as(cc *c, int var, int type)
     return first;
 }
 
+int cc_gf_inverse(cc *c, int var)
+{
+    cc_var *v = &c->vars[var];
+    if (v->gf_inv)
+        return v->gf_inv - 1;
+    int first = c->ngfs;
+    for (int k = 0; k < v->gf_count; k++) {
+        const xm_gf *g = c->gfs[v->gf_first + k];
+        int up = 0, down = 0;
+        for (int i = 1; g && i < g->n; i++) {
+            up |= g->y[i] > g->y[i - 1];
+            down |= g->y[i] < g->y[i - 1];
+        }
+        if (up && down)
+            return -1 - k;
+    }
+    for (int k = 0; k < v->gf_count; k++) {
+        const xm_gf *g = c->gfs[c->vars[var].gf_first + k];
+        xm_gf *inv = ar_alloc(c->a, sizeof *inv);
+        double *x = g ? ar_alloc(c->a, (size_t)(g->n ? g->n : 1) * sizeof(double)) : NULL;
+        double *y = g ? ar_alloc(c->a, (size_t)(g->n ? g->n : 1) * sizeof(double)) : NULL;
+        if (!inv || !x || !y) {
+            c->failed_alloc = 1;
+            return c->vars[var].gf_first;
+        }
+        int down = g->n > 1 && g->y[g->n - 1] < g->y[0];
+        for (int i = 0; i < g->n; i++) {
+            int from = down ? g->n - 1 - i : i;
+            x[i] = g->y[from];
+            y[i] = g->x[from];
+        }
+        *inv = *g;
+        inv->x = x;
+        inv->y = y;
+        inv->type = g->type == XM_GF_EXTRAPOLATE ? XM_GF_EXTRAPOLATE : XM_GF_CONTINUOUS;
+        cc_add_gf(c, inv, var);
+    }
+    c->vars[var].gf_inv = first + 1;
+    return first;
+}
+
 int cc_const(cc *c, double x)
 {
     /* reuse the last few entries: equations repeat small constants */
