@@ -76,6 +76,8 @@ typedef struct {
     int gf_as[XM_GF_FORWARD + 1]; /* copies of its tables read as another type (Vensim's
                                      LOOKUP FORWARD ...): first index + 1, 0 until made */
     int gf_inv;            /* its tables turned round, x for y (LOOKUPINV): first index + 1 */
+    int driven;            /* flow: a conveyor's or queue's outflow, whose equation conveyor.c
+                              writes (the file's own, if any, is not used) */
 } cc_var;
 
 typedef struct {
@@ -185,6 +187,11 @@ void cc_unflatten(const cc *c, const cc_var *v, int flat, int *idx);
  * returns its length, after reporting every cycle. */
 int cc_order(cc *c, const char *include, int per_step, int *order);
 void cc_time_varying(cc *c, const int *order, int n);
+
+/* conveyor.c: conveyors' and queues' flows written as equations, after parsing; before it,
+ * cc_conveyor_mark sets the driven flag of the outflows whose equations it will write */
+void cc_conveyor_mark(cc *c);
+void cc_conveyors(cc *c);
 
 /* resolve.c */
 void cc_resolve(cc *c, int var, cc_eq *eq, int init);

@@ -420,7 +420,7 @@ static void cc_parse_all(cc *c)
     int n = c->nvars;
     for (int i = 0; i < n; i++) {
         cc_var *v = &c->vars[i];
-        if (v->v.kind == MD_GF || !v->src)
+        if (v->v.kind == MD_GF || !v->src || v->driven)
             continue;
         const xm_var *x = v->src;
         if (v->elems) {
@@ -1083,7 +1083,9 @@ int md_compile(sd_model *m, const xm_file *f, ar_arena *scratch, sd_diags *d)
         cc_scope root = {"", "", 0};
         cc_collect_model(&c, f, &f->models[0], root);
         cc_link_flows(&c);
+        cc_conveyor_mark(&c);
         cc_parse_all(&c);
+        cc_conveyors(&c);
         cc_lower_all(&c, f);
         /* names are resolved even after syntax errors elsewhere, so that a user sees every
          * unknown name at once; ordering needs a model whose names all resolved */

@@ -852,6 +852,41 @@ static void read_module(xm_reader *r, xmlNode *n, xm_var *v)
     }
 }
 
+/* A stock's <conveyor>: <len> (required), <capacity>, <in_limit>, <arrest>, <sample>, and
+ * the attributes; what SIMPLE does not compute is refused here rather than run otherwise. */
+static xm_conveyor *read_conveyor(xm_reader *r, xmlNode *n, const char *var)
+{
+    xm_conveyor *cv = alloc(r, 1, sizeof *cv);
+    if (!cv)
+        return NULL;
+    cv->pos = elem_pos(r, n);
+    for (xmlNode *c = first(n); c; c = next(c)) {
+        if (!is_xmile(c))
+            continue;
+        if (is(c, "len"))
+            cv->len = equation(r, c, &cv->len_pos);
+        else if (is(c, "capacity"))
+            cv->capacity = equation(r, c, &cv->capacity_pos);
+        else if (is(c, "in_limit"))
+            cv->in_limit = equation(r, c, &cv->in_limit_pos);
+        else if (is(c, "arrest"))
+            cv->arrest = equation(r, c, &cv->arrest_pos);
+        else if (is(c, "sample"))
+            cv->sample = equation(r, c, &cv->sample_pos);
+    }
+    static const char *const flags[] = {"discrete", "exponential_leak", "batch_integrity"};
+    for (size_t k = 0; k < sizeof flags / sizeof flags[0]; k++) {
+        const char *f = attr(r, n, flags[k]);
+        if (f && strcasecmp(f, "true") == 0)
+            error(r, cv->pos, var, "conveyor option %s=\"true\" is not supported", flags[k]);
+    }
+    if (cv->sample)
+        error(r, cv->sample_pos, var, "a conveyor's <sample> is not supported");
+    if (!cv->len || !*cv->len)
+        error(r, cv->pos, var, "a <conveyor> needs its transit time, <len>");
+    return cv;
+}
+
 static void read_var(xm_reader *r, xmlNode *n, xm_kind kind, xm_var *v)
 {
     v->kind = kind;
@@ -928,11 +963,33 @@ static void read_var(xm_reader *r, xmlNode *n, xm_kind kind, xm_var *v)
             }
         } else if (is(c, "element")) {
             read_element(r, c, var, &v->elements[v->n_elements++]);
-        } else if (is(c, "conveyor") || is(c, "queue") || is(c, "leak")) {
-            warning(r, elem_pos(r, c), var, "<%s> is not supported; read as a plain %s", tag,
-                    kind == XM_STOCK ? "stock" : "flow");
+        } else if (is(c, "conveyor") && kind == XM_STOCK) {
+            v->conveyor = read_conveyor(r, c, var);
+        } else if (is(c, "queue") && kind == XM_STOCK) {
+            v->queue = 1;
+        } else if (is(c, "leak") && kind == XM_FLOW) {
+            v->leak = 1;
+            v->leak_pos = elem_pos(r, c);
+            const char *e = equation(r, c, &v->leak_pos);
+            v->leak_eqn = e && *e ? e : NULL;
+        } else if (is(c, "overflow") && kind == XM_FLOW) {
+            v->overflow = 1;
+        } else if (is(c, "leak_integers")) {
+            warning(r, elem_pos(r, c), var, "<leak_integers> is not supported: fractions leak");
         }
     }
+    v->leak_start = 0;
+    v->leak_end = 1;
+    const char *ls = attr(r, n, "leak_start"), *le = attr(r, n, "leak_end");
+    if (ls && (number(ls, &v->leak_start) != 0 || !(v->leak_start >= 0 && v->leak_start <= 1)))
+        error(r, v->pos, var, "leak_start must be a number from 0 to 1, not '%.40s'", ls);
+    if (le && (number(le, &v->leak_end) != 0 || !(v->leak_end >= 0 && v->leak_end <= 1)))
+        error(r, v->pos, var, "leak_end must be a number from 0 to 1, not '%.40s'", le);
+    if (v->leak_end < v->leak_start)
+        error(r, v->pos, var, "leak_end (%g) is before leak_start (%g)", v->leak_end,
+              v->leak_start);
+    if (v->conveyor && v->queue)
+        error(r, v->pos, var, "a stock is a conveyor or a queue, not both");
 }
 
 /* Skipping changes the model's meaning only for something shaped like a variable. */

@@ -61,6 +61,14 @@ typedef struct {
     xm_pos pos;
 } xm_connect;
 
+/* A stock's <conveyor> (XMILE 1.0 section 4.2.1): its expressions as written, NULL when
+ * absent, and where each is. */
+typedef struct {
+    const char *len, *capacity, *in_limit, *arrest, *sample;
+    xm_pos len_pos, capacity_pos, in_limit_pos, arrest_pos, sample_pos, pos;
+    int discrete, exponential_leak; /* the attributes (1 true) */
+} xm_conveyor;
+
 typedef struct {
     xm_kind kind;
     const char *name;     /* display name as written in the file (XML escapes resolved) */
@@ -86,6 +94,13 @@ typedef struct {
     int n_dims;
     xm_element *elements; /* non-apply-to-all element equations */
     int n_elements;
+    xm_conveyor *conveyor; /* stock: <conveyor>, or NULL */
+    int queue;            /* stock: <queue/> */
+    int leak;             /* flow: <leak>: a conveyor's leakage outflow */
+    const char *leak_eqn; /* flow: <leak>'s leakage fraction, NULL for <leak/> */
+    xm_pos leak_pos;
+    double leak_start, leak_end; /* flow: leak_start, leak_end (fractions of the length) */
+    int overflow;         /* flow: <overflow/>, a queue's overflow */
     const char *model_ref; /* module: the submodel's name (the module's name unless given) */
     xm_connect *connects;  /* module only */
     int n_connects;

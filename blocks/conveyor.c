@@ -1,0 +1,191 @@
+/* conveyor.c: the belt of an XMILE conveyor (XMILE 1.0 sections 3.7.2 and 4.2.1), the block
+ * that engine/conveyor.c makes a conveyor's outflow and leakage flows call. Each call moves a
+ * belt of its own (every call of one conveyor gets the same arguments, so their belts are the
+ * same) and returns one of its flows; the stock itself integrates its flows as any stock does,
+ * and holds what is on the belt. Not here: the inflow's capacity and inflow limits and the
+ * arrest of the inflow, which conveyor.c writes into the inflows' equations.
+ *
+ * The belt is a queue of batches, one for each step's inflow, in a buffer of the simulation's
+ * (bk_buffer) sized at the initial time for the transit time then and doubled when a longer
+ * transit time needs more. A batch keeps the transit time it entered with (the speed of the
+ * belt does not change under it); batches leave in the order they came. */
+#include "block.h"
+
+#include <math.h>
+
+/* The state of one call, zero at the start of each run: */
+enum {
+    CV_DONE,  /* the step whose flows are in CV_OUT, + 1 (0: none yet) */
+    CV_BUF,   /* the buffer's handle: a ring of batches */
+    CV_CAP,   /* batches the ring holds */
+    CV_HEAD,  /* the front batch's place */
+    CV_COUNT, /* batches on the belt */
+    CV_OUT,   /* this call's flow in the step CV_DONE - 1 */
+    CV_CLOCK, /* the time the belt has moved (it stands while arrested) */
+    CV_NSTATE
+};
+
+/* The most steps a belt spreads its initial contents over (a transit time of more steps than
+ * this at the initial time gives NaN, which stops the run naming the flow) */
+#define CV_MAX_FIRST (1 << 22)
+
+/* A batch: */
+enum {
+    B_Q,   /* what is left of it */
+    B_Q0,  /* what it carried in: leakage fractions are of this */
+    B_LEN, /* its transit time */
+    B_ENTRY, /* the belt's clock when it boarded: its age is the clock now less this */
+    B_SIZE
+};
+
+/* args: */
+enum {
+    A_WHICH,   /* 0: the outflow; j: the j-th leakage */
+    A_INIT,    /* the stock's initial value, spread evenly along the belt */
+    A_IN,      /* the inflow of the step before (PREVIOUS): it boards now */
+    A_LEN,     /* the transit time now */
+    A_LEN_IN,  /* the transit time that inflow came with (PREVIOUS) */
+    A_ARREST,  /* not 0: the belt stands still */
+    A_LEAKS    /* then three a leakage: fraction, zone start, zone end (fractions of the len) */
+};
+
+static double *cv_batch(double *ring, const double *state, long k)
+{
+    return ring + B_SIZE * (((long)state[CV_HEAD] + k) % (long)state[CV_CAP]);
+}
+
+/* A ring with room for one more batch; NULL when memory ran out. */
+static double *cv_room(const bk_ctx *ctx, double *state, double *ring)
+{
+    long cap = (long)state[CV_CAP];
+    if ((long)state[CV_COUNT] < cap)
+        return ring;
+    ring = bk_buffer(ctx, &state[CV_BUF], (size_t)(2 * cap * B_SIZE));
+    if (!ring)
+        return NULL;
+    long head = (long)state[CV_HEAD]; /* the batches before the head move behind the old end */
+    for (long i = 0; i < B_SIZE * head; i++)
+        ring[B_SIZE * cap + i] = ring[i];
+    state[CV_CAP] = (double)(2 * cap);
+    return ring;
+}
+
+/* The part of the travel from a to b that lies in the zone [zs, ze] of a batch of length len,
+ * over the zone's length: the share of its leakage it leaks on the way. A zone of no length
+ * leaks all at once where it is. */
+static double cv_share(double a, double b, double len, double zs, double ze)
+{
+    double s = zs * len, e = ze * len;
+    if (e <= s)
+        return s >= a && (s < b || (s >= len && b >= len)) ? 1 : 0;
+    double o = fmin(b, e) - fmax(a, s);
+    return o > 0 ? o / (e - s) : 0;
+}
+
+/* Moves the belt one step: the flows of that step, this call's in state[CV_OUT]. */
+static int cv_step(const bk_ctx *ctx, const double *args, int nargs, double *state,
+                   double *ring, int first)
+{
+    double dt = ctx->dt, eps = 1e-9 * dt;
+    int nleaks = (nargs - A_LEAKS) / 3, which = (int)args[A_WHICH];
+    if (first) {
+        /* the stock's initial contents spread evenly over the steps of the transit time,
+         * the front batch leaving in the first step */
+        double len = args[A_LEN] > dt ? args[A_LEN] : dt;
+        if (!(len / dt < CV_MAX_FIRST))
+            return -1;
+        long n = (long)ceil(len / dt - 1e-6);
+        for (long i = 0; i < n; i++) {
+            ring = cv_room(ctx, state, ring);
+            if (!ring)
+                return -1;
+            double *b = cv_batch(ring, state, (long)state[CV_COUNT]);
+            b[B_Q] = b[B_Q0] = args[A_INIT] / (double)n;
+            b[B_LEN] = len;
+            b[B_ENTRY] = -(double)(n - 1 - i) * dt;
+            state[CV_COUNT] += 1;
+        }
+    } else if (args[A_IN] != 0) {
+        ring = cv_room(ctx, state, ring);
+        if (!ring)
+            return -1;
+        double *b = cv_batch(ring, state, (long)state[CV_COUNT]);
+        b[B_Q] = b[B_Q0] = args[A_IN] * dt;
+        b[B_LEN] = args[A_LEN_IN] > dt ? args[A_LEN_IN] : dt;
+        b[B_ENTRY] = state[CV_CLOCK];
+        state[CV_COUNT] += 1;
+    }
+    double out = 0;
+    if (args[A_ARREST] == 0) {
+        long count = nleaks > 0 ? (long)state[CV_COUNT] : 0; /* only leakages need them all */
+        for (long k = 0; k < count; k++) {
+            double *b = cv_batch(ring, state, k);
+            double a = state[CV_CLOCK] - b[B_ENTRY], e = fmin(a + dt, b[B_LEN]);
+            for (int j = 0; j < nleaks; j++) {
+                double f = args[A_LEAKS + 3 * j];
+                f = f > 0 ? (f < 1 ? f : 1) : 0;
+                double share = cv_share(a, e, b[B_LEN], args[A_LEAKS + 3 * j + 1],
+                                        args[A_LEAKS + 3 * j + 2]);
+                double amount = fmin(b[B_Q], f * b[B_Q0] * share);
+                if (amount > 0) {
+                    b[B_Q] -= amount;
+                    if (which == j + 1)
+                        out += amount;
+                }
+            }
+        }
+        state[CV_CLOCK] += dt;
+        /* the front batches whose time is up leave, in order */
+        while (state[CV_COUNT] > 0) {
+            double *b = cv_batch(ring, state, 0);
+            if (state[CV_CLOCK] - b[B_ENTRY] < b[B_LEN] - eps)
+                break;
+            if (which == 0)
+                out += b[B_Q];
+            state[CV_HEAD] = (double)(((long)state[CV_HEAD] + 1) % (long)state[CV_CAP]);
+            state[CV_COUNT] -= 1;
+        }
+    }
+    state[CV_OUT] = out / dt;
+    return 0;
+}
+
+static double conveyor_eval(const bk_ctx *ctx, const double *args, int nargs, double *state)
+{
+    double k = floor((ctx->step_time - ctx->start) / ctx->dt + 1e-6); /* this step */
+    if (k < 0)
+        k = 0;
+    if (state[CV_DONE] == 0) {
+        double len = args[A_LEN] > ctx->dt ? args[A_LEN] : ctx->dt;
+        double cap = ceil(len / ctx->dt) + 4;
+        if (!(cap < CV_MAX_FIRST))
+            cap = CV_MAX_FIRST; /* refused in cv_step */
+        state[CV_CAP] = cap;
+        if (!bk_buffer(ctx, &state[CV_BUF], (size_t)cap * B_SIZE))
+            return NAN;
+    }
+    for (int i = 0; i < nargs; i++)
+        if (isnan(args[i]))
+            return NAN;
+    /* the flows change once a step, at its first evaluation (the stages of a Runge-Kutta
+     * step see them held), and the initial evaluation is the first step's */
+    if (k + 1 > state[CV_DONE] && (ctx->official || ctx->initial || state[CV_DONE] == 0)) {
+        double *ring = bk_buffer(ctx, &state[CV_BUF], (size_t)state[CV_CAP] * B_SIZE);
+        if (!ring || cv_step(ctx, args, nargs, state, ring, state[CV_DONE] == 0) != 0)
+            return NAN;
+        state[CV_DONE] = k + 1;
+    }
+    return state[CV_OUT];
+}
+
+const bk_block bk_conveyor = {
+    .name = "conveyor",
+    .min_args = A_LEAKS,
+    .max_args = A_LEAKS + 3 * 60,
+    .flags = BK_TIME_VARYING | BK_HELD,
+    .eval_state = conveyor_eval,
+    .n_state = CV_NSTATE,
+    .synopsis = "CONVEYOR(which, initial, inflow before, len, len before, arrest, leaks...): "
+                "a conveyor's outflow (which 0) or leakage, written by the reader of "
+                "<conveyor>",
+};

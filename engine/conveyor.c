@@ -1,0 +1,306 @@
+/* conveyor.c: conveyors and queues (XMILE 1.0 sections 3.7.2, 3.7.3 and 4.2.1) written as
+ * equations the rest of the compiler knows, right after parsing (prefix cc_). A conveyor's
+ * outflow and leakages become calls of the belt block (blocks/conveyor.c) fed with the inflow
+ * of the step before; its inflows are held to the capacity, the inflow limit and the arrest; a
+ * queue's outflows take all it has, in order, what a first one cannot take going to the next.
+ * The stocks stay stocks: they integrate these flows as any stock does.
+ *
+ * Not here: discrete conveyors, exponential leakage, batch integrity and <sample> (refused by
+ * the reader), leak integers (warned), ovens (isee's, not XMILE 1.0's).
+ */
+#include "compile.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "diag.h"
+
+/* Prints name into f as a quoted equation name. */
+static void cv_name(FILE *f, const char *name)
+{
+    fputc('"', f);
+    for (const char *p = name; *p; p++) {
+        if (*p == '"' || *p == '\\')
+            fputc('\\', f);
+        fputc(*p, f);
+    }
+    fputc('"', f);
+}
+
+/* The text f collected, in the scratch arena; NULL when out of memory. */
+static char *cv_text(cc *c, FILE *f, char **buf)
+{
+    if (fclose(f) != 0 || !*buf) {
+        free(*buf);
+        c->failed_alloc = 1;
+        return NULL;
+    }
+    char *s = ar_strdup(c->a, *buf);
+    free(*buf);
+    if (!s)
+        c->failed_alloc = 1;
+    return s;
+}
+
+/* Whether expression text parses, its errors reported where it is in the file. */
+static int cv_check(cc *c, const char *var, const char *text, const xm_pos *pos)
+{
+    ps_source src = {c->file, pos->line, pos->col, var, pos->wide, pos->nwide, 0};
+    return ps_parse(text, &src, c->a, c->d) != NULL;
+}
+
+/* Every node of t at offset 0 but the subtree keep: nodes made here point at the start of the
+ * equation, so that an error in them is reported there. */
+static void cv_zero_offsets(ps_node *t, const ps_node *keep)
+{
+    if (!t || t == keep)
+        return;
+    t->offset = 0;
+    for (int i = 0; i < t->nargs; i++)
+        cv_zero_offsets(t->args[i], keep);
+}
+
+/* Replaces the names "simple conveyor requested" in t by orig. */
+static void cv_substitute(ps_node *t, ps_node *orig)
+{
+    for (int i = 0; t && i < t->nargs; i++) {
+        ps_node *a = t->args[i];
+        if (a && a->kind == PS_NAME && a->nargs == 0 && a->name &&
+            strcmp(a->name, "simple_conveyor_requested") == 0)
+            t->args[i] = orig;
+        else
+            cv_substitute(a, orig);
+    }
+}
+
+/* Gives flow var the equation text (made here), at position pos, for every element. */
+static void cv_set_eq(cc *c, int var, const char *text, const xm_pos *pos)
+{
+    ps_source src = {c->file, pos->line, pos->col, c->vars[var].v.name, NULL, 0, 0};
+    ps_node *t = ps_parse(text, &src, c->a, c->d);
+    if (!t)
+        return;
+    cv_zero_offsets(t, NULL);
+    cc_var *v = &c->vars[var];
+    cc_eq q = {.ast = t, .text = text, .where = src};
+    if (v->elems)
+        for (int e = 0; e < v->v.size; e++)
+            v->elems[e] = q;
+    else
+        v->eq = q;
+    v->v.is_constant = 0;
+}
+
+/* Wraps flow var's equation (each element's) in template, whose "simple conveyor requested"
+ * stands for it. */
+static void cv_wrap_eq(cc *c, int var, const char *template)
+{
+    cc_var *v = &c->vars[var];
+    int n = v->elems ? v->v.size : 1;
+    for (int e = 0; e < n; e++) {
+        cc_eq *q = v->elems ? &c->vars[var].elems[e] : &c->vars[var].eq;
+        if (!q->ast)
+            continue;
+        ps_node *t = ps_parse(template, &q->where, c->a, c->d);
+        if (!t)
+            return;
+        ps_node *orig = q->ast;
+        cv_zero_offsets(t, NULL);
+        cv_substitute(t, orig);
+        q->ast = t;
+    }
+    c->vars[var].v.is_constant = 0;
+}
+
+/* A queue: each outflow in order takes what the queue holds and receives this step, less what
+ * the outflows before it took; with nothing downstream to hold it back the first takes all. */
+static void cv_queue(cc *c, int s)
+{
+    const cc_var *q = &c->vars[s];
+    for (int j = 0; j < q->noutflows; j++) {
+        char *buf = NULL;
+        size_t len = 0;
+        FILE *f = open_memstream(&buf, &len);
+        if (!f) {
+            c->failed_alloc = 1;
+            return;
+        }
+        fputs("MAX(0, ", f);
+        cv_name(f, q->v.name);
+        fputs(" / DT", f);
+        for (int i = 0; i < q->ninflows; i++) {
+            fputs(" + ", f);
+            cv_name(f, c->vars[q->inflows[i]].v.name);
+        }
+        for (int i = 0; i < j; i++) {
+            fputs(" - ", f);
+            cv_name(f, c->vars[q->outflows[i]].v.name);
+        }
+        fputs(")", f);
+        char *text = cv_text(c, f, &buf);
+        int o = c->vars[s].outflows[j];
+        if (text)
+            cv_set_eq(c, o, text, &c->vars[o].src->pos);
+        q = &c->vars[s];
+    }
+}
+
+/* A conveyor. */
+static void cv_conveyor(cc *c, int s)
+{
+    const cc_var *v = &c->vars[s];
+    const xm_conveyor *cv = v->src->conveyor;
+    const char *name = v->v.name;
+    if (!cv->len || !cv_check(c, name, cv->len, &cv->len_pos) ||
+        (cv->capacity && !cv_check(c, name, cv->capacity, &cv->capacity_pos)) ||
+        (cv->in_limit && !cv_check(c, name, cv->in_limit, &cv->in_limit_pos)) ||
+        (cv->arrest && !cv_check(c, name, cv->arrest, &cv->arrest_pos)))
+        return;
+    if (v->noutflows < 1) {
+        cc_error_at(c, s, NULL, NULL, "a conveyor needs an outflow");
+        return;
+    }
+    /* the leakages: those marked <leak>, or (none marked) every outflow after the first */
+    int marked = 0, normal = -1, nleak = 0;
+    int *leaks = ar_alloc(c->a, (size_t)v->noutflows * sizeof(int));
+    if (!leaks) {
+        c->failed_alloc = 1;
+        return;
+    }
+    for (int j = 0; j < v->noutflows; j++)
+        marked |= c->vars[v->outflows[j]].src->leak;
+    for (int j = 0; j < v->noutflows; j++) {
+        int o = v->outflows[j];
+        if (marked ? c->vars[o].src->leak : j > 0)
+            leaks[nleak++] = o;
+        else if (normal < 0)
+            normal = o;
+        else {
+            cc_error_at(c, o, NULL, NULL, "a conveyor has one outflow that is not a leakage; "
+                                          "mark the others <leak>");
+            return;
+        }
+    }
+    if (normal < 0) {
+        cc_error_at(c, s, NULL, NULL, "a conveyor needs an outflow that is not a leakage");
+        return;
+    }
+    for (int j = 0; j < nleak; j++) {
+        const xm_var *x = c->vars[leaks[j]].src;
+        if (!x->leak_eqn) {
+            cc_error_at(c, leaks[j], NULL, NULL,
+                        "a conveyor's leakage needs its leakage fraction, <leak>...</leak>");
+            return;
+        }
+        if (!cv_check(c, x->name, x->leak_eqn, &x->leak_pos))
+            return;
+    }
+
+    /* the arguments every call of this conveyor shares (blocks/conveyor.c) */
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) {
+        c->failed_alloc = 1;
+        return;
+    }
+    fputs(", INIT(", f);
+    cv_name(f, name);
+    fputs("), PREVIOUS(0", f);
+    for (int i = 0; i < v->ninflows; i++) {
+        fputs(" + ", f);
+        cv_name(f, c->vars[v->inflows[i]].v.name);
+    }
+    fprintf(f, ", 0), (%s), PREVIOUS((%s), (%s)), (%s)", cv->len, cv->len, cv->len,
+            cv->arrest ? cv->arrest : "0");
+    for (int j = 0; j < nleak; j++) {
+        const xm_var *x = c->vars[leaks[j]].src;
+        fprintf(f, ", (%s), %.17g, %.17g", x->leak_eqn, x->leak_start, x->leak_end);
+    }
+    fputs(")", f);
+    char *args = cv_text(c, f, &buf);
+    if (!args)
+        return;
+    char *text = ar_printf(c->a, "CONVEYOR(0%s", args);
+    if (text)
+        cv_set_eq(c, normal, text, &c->vars[normal].src->pos);
+    for (int j = 0; j < nleak; j++) {
+        text = ar_printf(c->a, "CONVEYOR(%d%s", j + 1, args);
+        if (text)
+            cv_set_eq(c, leaks[j], text, &c->vars[leaks[j]].src->pos);
+    }
+
+    /* the inflows, in order: never negative, none while arrested, together no more than the
+     * inflow limit a time unit and than the room the capacity leaves once this step's
+     * outflows have left */
+    v = &c->vars[s];
+    for (int i = 0; i < v->ninflows; i++) {
+        buf = NULL;
+        f = open_memstream(&buf, &len);
+        if (!f) {
+            c->failed_alloc = 1;
+            return;
+        }
+        if (cv->arrest)
+            fprintf(f, "IF (%s) THEN 0 ELSE ", cv->arrest);
+        fputs("MAX(0, MIN(simple_conveyor_requested, MIN(INF", f);
+        if (cv->in_limit) {
+            fprintf(f, ", (%s)", cv->in_limit);
+            for (int k = 0; k < i; k++) {
+                fputs(" - ", f);
+                cv_name(f, c->vars[v->inflows[k]].v.name);
+            }
+        }
+        if (cv->capacity) {
+            fprintf(f, ", ((%s) - ", cv->capacity);
+            cv_name(f, name);
+            fputs(") / DT", f);
+            for (int j = 0; j < v->noutflows; j++) {
+                fputs(" + ", f);
+                cv_name(f, c->vars[v->outflows[j]].v.name);
+            }
+            for (int k = 0; k < i; k++) {
+                fputs(" - ", f);
+                cv_name(f, c->vars[v->inflows[k]].v.name);
+            }
+        }
+        fputs(")))", f);
+        char *wrap = cv_text(c, f, &buf);
+        if (wrap)
+            cv_wrap_eq(c, v->inflows[i], wrap);
+        v = &c->vars[s];
+    }
+}
+
+void cc_conveyor_mark(cc *c)
+{
+    for (int i = 0; i < c->nvars; i++) {
+        const cc_var *v = &c->vars[i];
+        if (v->v.kind != MD_STOCK || !v->src || (!v->src->queue && !v->src->conveyor))
+            continue;
+        for (int j = 0; j < v->noutflows; j++) {
+            cc_var *o = &c->vars[v->outflows[j]];
+            if (o->src && o->src->eqn && *o->src->eqn)
+                dg_warning(c->d, c->file, o->src->eqn_pos.line, o->src->eqn_pos.col, o->v.name,
+                           "the %s drives this outflow; its <eqn> is not used",
+                           v->src->queue ? "queue" : "conveyor");
+            o->driven = 1;
+        }
+    }
+}
+
+void cc_conveyors(cc *c)
+{
+    /* queues first: a queue's outflow into a conveyor is then held to the conveyor's limits */
+    for (int pass = 0; pass < 2; pass++)
+        for (int i = 0; i < c->nvars; i++) {
+            const cc_var *v = &c->vars[i];
+            if (v->v.kind != MD_STOCK || !v->src)
+                continue;
+            if (pass == 0 && v->src->queue)
+                cv_queue(c, i);
+            if (pass == 1 && v->src->conveyor)
+                cv_conveyor(c, i);
+        }
+}

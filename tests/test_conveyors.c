@@ -1,0 +1,229 @@
+/* test_conveyors.c: XMILE conveyors and queues (engine/conveyor.c, blocks/conveyor.c) through
+ * small models loaded from buffers, every row against values worked out by hand from XMILE
+ * 1.0's definitions (sections 3.7.2, 3.7.3, 4.2.1): a conveyor is a pipeline of the transit
+ * time, its initial contents spread evenly along it; a leakage takes its fraction of what
+ * entered, evenly over its zone; the inflow is held to the capacity and the inflow limit; an
+ * arrest stops everything; a queue gives all it has to its first outflow, what that cannot
+ * take to the next. Also the example model models/examples/conveyors.xmile.
+ */
+#include "testutil.h"
+
+#include "rows.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "simple.h"
+#include "testmodel.h"
+
+#define NS "http://docs.oasis-open.org/xmile/ns/XMILE/v1.0"
+#define HEAD                                                                                 \
+    "<xmile xmlns=\"" NS "\" version=\"1.0\">\n"                                             \
+    "<header><vendor>SIMPLE tests</vendor></header>\n"
+#define SPECS(stop, dt)                                                                      \
+    "<sim_specs method=\"Euler\"><start>0</start><stop>" #stop "</stop><dt>" #dt             \
+    "</dt></sim_specs>\n<model><variables>\n"
+#define END "</variables></model></xmile>\n"
+
+static void run_text(const char *text, tr_rows *r)
+{
+    memset(r, 0, sizeof *r);
+    r->m = tm_load_buffer(text, strlen(text), "test.xmile");
+    sd_sim *s = sd_sim_new(r->m, NULL, NULL);
+    assert_non_null(s);
+    tr_run(s, r);
+    sd_sim_free(s);
+}
+
+/* A conveyor of 3 time units is a pipeline: TIME loaded is TIME - 3 unloaded; 6 on the belt
+ * at the start leave evenly, 2 a time unit, over the first 3. The stock holds what is on it. */
+static void test_pipeline(void **state)
+{
+    (void)state;
+    static const char text[] = HEAD SPECS(8, 0.25)
+        "<stock name=\"belt\"><eqn>0</eqn><inflow>loading</inflow><outflow>unloading</outflow>"
+        "<conveyor><len>3</len></conveyor></stock>\n"
+        "<flow name=\"loading\"><eqn>TIME</eqn></flow>\n<flow name=\"unloading\"/>\n"
+        "<stock name=\"full\"><eqn>6</eqn><outflow>emptying</outflow>"
+        "<conveyor><len>3</len></conveyor></stock>\n<flow name=\"emptying\"/>\n" END;
+    tr_rows r;
+    run_text(text, &r);
+    assert_int_equal(r.nrows, 33);
+    for (int i = 0; i < r.nrows; i++) {
+        double t = r.time[i];
+        assert_close(tr_at(&r, i, "unloading"), t >= 3 ? t - 3 : 0, 1e-12);
+        assert_close(tr_at(&r, i, "emptying"), t < 3 ? 2 : 0, 1e-12);
+        /* on the belt: the last 3 time units' loading, sum of 0.25 * TIME over the steps */
+        double on = 0;
+        for (int k = i - 12 < 0 ? 0 : i - 12; k < i; k++)
+            on += 0.25 * r.time[k];
+        assert_close(tr_at(&r, i, "belt"), on, 1e-9);
+    }
+    tr_free(&r);
+}
+
+/* XMILE 1.0's example, students on a conveyor of 4 years with a capacity of 1200, and 10% of
+ * each entering class leaving in the first year (leak_end 0.25). DT 1: the 1000 at the start
+ * are four classes of 250, the youngest still in its first year. By hand, step by step:
+ * matriculating 100, then 500 from year 3 but held to the room left; graduating a class after
+ * four years less its leakage; attriting a tenth of the class in its first year. */
+static void test_students(void **state)
+{
+    (void)state;
+    static const char text[] = HEAD SPECS(8, 1)
+        "<stock name=\"Students\"><eqn>1000</eqn><inflow>matriculating</inflow>"
+        "<outflow>graduating</outflow><outflow>attriting</outflow>"
+        "<conveyor><len>4</len><capacity>1200</capacity></conveyor></stock>\n"
+        "<flow name=\"matriculating\"><eqn>100 + STEP(400, 3)</eqn></flow>\n"
+        "<flow name=\"graduating\"/>\n"
+        "<flow name=\"attriting\" leak_end=\"0.25\"><leak>0.1</leak></flow>\n" END;
+    static const double want[][4] = {
+        /* Students, matriculating, graduating, attriting */
+        {1000, 100, 250, 25},  /* the youngest of the four classes loses 25 */
+        {825, 100, 250, 10},   /* the class of year 0 loses 10 in its first year */
+        {665, 100, 250, 10},
+        {505, 500, 225, 10},   /* the youngest first class graduates, 250 - 25 */
+        {770, 500, 90, 50},    /* the class of year 0: 100 - 10 */
+        {1130, 210, 90, 50},   /* room: 1200 - 1130 + 90 + 50 */
+        {1200, 111, 90, 21},   /* full: in as much as leaves, 90 + 21 */
+        {1200, 461.1, 450, 11.1},
+        {1200, 496.11, 450, 46.11},
+    };
+    tr_rows r;
+    run_text(text, &r);
+    assert_int_equal(r.nrows, 9);
+    const char *cols[] = {"Students", "matriculating", "graduating", "attriting"};
+    for (int i = 0; i < r.nrows; i++)
+        for (int k = 0; k < 4; k++)
+            assert_close(tr_at(&r, i, cols[k]), want[i][k], 1e-9);
+    tr_free(&r);
+}
+
+/* A queue in front of a conveyor with an inflow limit of 3 a time unit: the queue gives the
+ * conveyor 3, its overflow takes the rest (the 6 waiting at the start, 12 a time unit over
+ * the first step, and 4 - 3 after); arrested from 5 to 6, the conveyor takes and gives
+ * nothing and all that arrives overflows. Without an overflow the queue keeps what cannot
+ * board. */
+static void test_queue_limit_arrest(void **state)
+{
+    (void)state;
+    static const char text[] = HEAD SPECS(8, 0.5)
+        "<stock name=\"waiting\"><eqn>6</eqn><inflow>arriving</inflow><outflow>boarding</outflow>"
+        "<outflow>turned away</outflow><queue/></stock>\n"
+        "<flow name=\"arriving\"><eqn>4</eqn></flow>\n<flow name=\"boarding\"/>\n"
+        "<flow name=\"turned away\"><overflow/></flow>\n"
+        "<stock name=\"belt\"><eqn>0</eqn><inflow>boarding</inflow><outflow>delivered</outflow>"
+        "<conveyor><len>2</len><in_limit>3</in_limit>"
+        "<arrest>TIME &gt;= 5 AND TIME &lt; 6</arrest></conveyor></stock>\n"
+        "<flow name=\"delivered\"/>\n"
+        "<stock name=\"line\"><eqn>1</eqn><inflow>joining</inflow><outflow>leaving</outflow>"
+        "<queue/></stock>\n<flow name=\"joining\"><eqn>2</eqn></flow>\n<flow name=\"leaving\"/>\n"
+        "<stock name=\"slow\"><eqn>0</eqn><inflow>leaving</inflow><outflow>out</outflow>"
+        "<conveyor><len>1</len><in_limit>1.5</in_limit></conveyor></stock>\n"
+        "<flow name=\"out\"/>\n" END;
+    tr_rows r;
+    run_text(text, &r);
+    for (int i = 0; i < r.nrows; i++) {
+        double t = r.time[i];
+        int arrested = t >= 5 && t < 6;
+        assert_close(tr_at(&r, i, "boarding"), arrested ? 0 : 3, 1e-12);
+        assert_close(tr_at(&r, i, "turned away"), i == 0 ? 6 / 0.5 + 4 - 3 : arrested ? 4 : 1,
+                     1e-12);
+        assert_close(tr_at(&r, i, "waiting"), i == 0 ? 6 : 0, 1e-12);
+        /* the belt stops for the arrest: its output pauses with its input */
+        assert_close(tr_at(&r, i, "delivered"), t >= 2 && !arrested ? 3 : 0, 1e-12);
+        /* the line grows by 2 - 1.5 a time unit once its first 1 boarded */
+        assert_close(tr_at(&r, i, "leaving"), 1.5, 1e-12);
+        assert_close(tr_at(&r, i, "line"), 1 + 0.5 * t, 1e-12);
+    }
+    tr_free(&r);
+}
+
+/* Each element of an arrayed conveyor with its own transit time. */
+static void test_arrayed(void **state)
+{
+    (void)state;
+    static const char text[] = HEAD
+        "<sim_specs method=\"Euler\"><start>0</start><stop>4</stop><dt>0.5</dt></sim_specs>\n"
+        "<dimensions><dim name=\"d\" size=\"2\"/></dimensions>\n<model><variables>\n"
+        "<aux name=\"lens\"><dimensions><dim name=\"d\"/></dimensions>"
+        "<element subscript=\"1\"><eqn>1</eqn></element>"
+        "<element subscript=\"2\"><eqn>2</eqn></element></aux>\n"
+        "<stock name=\"belt\"><dimensions><dim name=\"d\"/></dimensions><eqn>0</eqn>"
+        "<inflow>loading</inflow><outflow>unloading</outflow>"
+        "<conveyor><len>lens</len></conveyor></stock>\n"
+        "<flow name=\"loading\"><dimensions><dim name=\"d\"/></dimensions><eqn>TIME</eqn></flow>\n"
+        "<flow name=\"unloading\"><dimensions><dim name=\"d\"/></dimensions></flow>\n" END;
+    tr_rows r;
+    run_text(text, &r);
+    for (int i = 0; i < r.nrows; i++) {
+        double t = r.time[i];
+        assert_close(tr_at(&r, i, "unloading[1]"), t >= 1 ? t - 1 : 0, 1e-12);
+        assert_close(tr_at(&r, i, "unloading[2]"), t >= 2 ? t - 2 : 0, 1e-12);
+    }
+    tr_free(&r);
+}
+
+/* What a conveyor needs, and what SIMPLE does not compute, each refused by name. */
+static void test_errors(void **state)
+{
+    (void)state;
+    tm_load_fails(HEAD SPECS(1, 1) "<stock name=\"s\"><eqn>0</eqn><outflow>o</outflow>"
+                                   "<conveyor><capacity>3</capacity></conveyor></stock>\n"
+                                   "<flow name=\"o\"/>\n" END,
+                  "in 's': a <conveyor> needs its transit time, <len>");
+    tm_load_fails(HEAD SPECS(1, 1) "<stock name=\"s\"><eqn>0</eqn><outflow>o</outflow>"
+                                   "<outflow>l</outflow><conveyor><len>2</len></conveyor>"
+                                   "</stock>\n<flow name=\"o\"/>\n<flow name=\"l\"/>\n" END,
+                  "in 'l': a conveyor's leakage needs its leakage fraction, <leak>...</leak>");
+    tm_load_fails(HEAD SPECS(1, 1) "<stock name=\"s\"><eqn>0</eqn><outflow>o</outflow>"
+                                   "<conveyor discrete=\"true\"><len>2</len></conveyor>"
+                                   "</stock>\n<flow name=\"o\"/>\n" END,
+                  "in 's': conveyor option discrete=\"true\" is not supported");
+    tm_load_fails(HEAD SPECS(1, 1) "<stock name=\"s\"><eqn>0</eqn>"
+                                   "<conveyor><len>2</len></conveyor></stock>\n" END,
+                  "in 's': a conveyor needs an outflow");
+    tm_load_fails(HEAD SPECS(1, 1) "<stock name=\"s\"><eqn>0</eqn><outflow>o</outflow>"
+                                   "<conveyor><len>2 +</len></conveyor></stock>\n"
+                                   "<flow name=\"o\"/>\n" END,
+                  "in 's': unexpected end of equation");
+}
+
+/* The example model: a queue, a conveyor with a leakage, and the array functions over its
+ * elements; the numbers checked are the ones its comments work out. */
+static void test_example_model(void **state)
+{
+    (void)state;
+    tr_rows r;
+    memset(&r, 0, sizeof r);
+    r.m = tm_load(SIMPLE_SOURCE_DIR "/models/examples/conveyors.xmile");
+    sd_sim *s = sd_sim_new(r.m, NULL, NULL);
+    assert_non_null(s);
+    tr_run(s, &r);
+    sd_sim_free(s);
+    for (int i = 0; i < r.nrows; i++) {
+        double t = r.time[i];
+        /* line 1 takes 4 parts a day, 2 days on its belt, 5% scrapped on the way; line 2
+         * takes 2 a day, 3 days; the queue holds what the belts cannot take */
+        double out1 = t >= 2 ? 4 * 0.95 : 0, out2 = t >= 3 ? 2 : 0;
+        assert_close(tr_at(&r, i, "finishing[line1]"), out1, 1e-9);
+        assert_close(tr_at(&r, i, "finishing[line2]"), out2, 1e-9);
+        assert_close(tr_at(&r, i, "total finished rate"), out1 + out2, 1e-9);
+        assert_close(tr_at(&r, i, "busiest line"), 1, 0); /* RANK of the largest intake */
+        assert_close(tr_at(&r, i, "mean transit time"), 2.5, 1e-12);
+    }
+    tr_free(&r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_pipeline),
+        cmocka_unit_test(test_students),
+        cmocka_unit_test(test_queue_limit_arrest),
+        cmocka_unit_test(test_arrayed),
+        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_example_model),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
