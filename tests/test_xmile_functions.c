@@ -36,6 +36,10 @@
     "<element subscript=\"2\"><eqn>" e2 "</eqn></element>"                                   \
     "<element subscript=\"3\"><eqn>" e3 "</eqn></element>"                                   \
     "<element subscript=\"4\"><eqn>" e4 "</eqn></element></aux>\n"
+#define ELEMS2(name, e1, e2)                                                                 \
+    "<aux name=\"" name "\"><dimensions><dim name=\"d\"/></dimensions>"                      \
+    "<element subscript=\"1\"><eqn>" e1 "</eqn></element>"                                   \
+    "<element subscript=\"2\"><eqn>" e2 "</eqn></element></aux>\n"
 #define END "</variables></model></xmile>\n"
 
 /* Loads text and runs it, keeping every row. */
@@ -126,7 +130,8 @@ static void test_self_size_mod(void **state)
 {
     (void)state;
     static const char text[] = HEAD SPECS(2, 0.5) ARRAYS AUX("count", "PREVIOUS(SELF, 3) + 1")
-        "<aux name=\"n\"><dimensions><dim name=\"d\"/></dimensions><eqn>SIZE(SELF) + d</eqn></aux>\n"
+        "<aux name=\"n\"><dimensions><dim name=\"d\"/></dimensions>"
+        "<eqn>SIZE(SELF) + d</eqn></aux>\n"
         AUX("m1", "MOD(7, 3)") AUX("m2", "MOD(-1, 3)") AUX("m3", "MOD(1, -3)") END;
     tr_rows r;
     run_text(text, &r);
@@ -334,6 +339,80 @@ static void test_xmutil_names(void **state)
     tr_free(&r);
 }
 
+/* The vector functions as xmutil writes them into XMILE, by Vensim's definitions (the model
+ * reference): for a = {6, 2, 8, 5} and the selection {1, 0, 1, 0}. */
+static void test_xmutil_vectors(void **state)
+{
+    (void)state;
+    static const char text[] = HEAD SPECS(1, 1) ARRAYS ELEMS("sel", "1", "0", "1", "0")
+        AUX("vs_sum", "VECTOR_SELECT(sel[*], a[*], -1, 0, 0)")
+        AUX("vs_max", "VECTOR_SELECT(sel[*], a[*], -1, 3, 0)")
+        "<aux name=\"so\"><dimensions><dim name=\"d\"/></dimensions>"
+        "<eqn>VECTOR_SORT_ORDER(a[d], 1)</eqn></aux>\n"
+        "<aux name=\"rk\"><dimensions><dim name=\"d\"/></dimensions>"
+        "<eqn>VECTOR_RANK(a[d], 1)</eqn></aux>\n"
+        "<aux name=\"em\"><dimensions><dim name=\"d\"/></dimensions>"
+        "<eqn>VECTOR_ELM_MAP(a[d], 1)</eqn></aux>\n" END;
+    tr_rows r;
+    run_text(text, &r);
+    assert_const(&r, "vs_sum", 14); /* 6 + 8 */
+    assert_const(&r, "vs_max", 8);
+    static const double so[] = {1, 3, 0, 2}; /* 0-based: 2 (element 2), 5, 6, 8 */
+    static const double rk[] = {3, 1, 4, 2}; /* each element's place from the smallest */
+    static const double em[] = {2, 8, 5, 0}; /* the next element; none after the last */
+    char name[16];
+    for (int k = 0; k < 4; k++) {
+        snprintf(name, sizeof name, "so[%d]", k + 1);
+        assert_const(&r, name, so[k]);
+        snprintf(name, sizeof name, "rk[%d]", k + 1);
+        assert_const(&r, name, rk[k]);
+        snprintf(name, sizeof name, "em[%d]", k + 1);
+        assert_const(&r, name, em[k]);
+    }
+    tr_free(&r);
+}
+
+/* Arrays as Stella and xmutil write them: an equation over one dimension reading a variable
+ * over another mapped to it (maps_to), a graphical function per element of an array whose
+ * elements have their own equations, and a smooth and a delay whose every element has its
+ * own parameters. */
+static void test_array_forms(void **state)
+{
+    (void)state;
+    static const char text[] = HEAD SPECS(2, 0.5)
+        "<dimensions><dim name=\"d\" size=\"2\"/><dim name=\"e\" size=\"2\" maps_to=\"d\"/>"
+        "</dimensions>\n<model><variables>\n"
+        "<aux name=\"g\"><dimensions><dim name=\"d\"/></dimensions>"
+        "<element subscript=\"1\"><eqn>TIME</eqn><gf><xscale min=\"0\" max=\"2\"/>"
+        "<ypts>0,2</ypts></gf></element>"
+        "<element subscript=\"2\"><eqn>TIME / 2</eqn><gf><xscale min=\"0\" max=\"2\"/>"
+        "<ypts>0,10</ypts></gf></element></aux>\n"
+        "<aux name=\"mapped\"><dimensions><dim name=\"e\"/></dimensions><eqn>g[e] * 2</eqn></aux>\n"
+        ELEMS2("T", "1", "3")
+        "<aux name=\"sm\"><dimensions><dim name=\"d\"/></dimensions><eqn>SMTH1(TIME, T)</eqn>"
+        "</aux>\n"
+        "<aux name=\"dl\"><dimensions><dim name=\"d\"/></dimensions>"
+        "<element subscript=\"1\"><eqn>DELAY(TIME, 0.5)</eqn></element>"
+        "<element subscript=\"2\"><eqn>DELAY(TIME, 1, -1)</eqn></element></aux>\n" END;
+    tr_rows r;
+    run_text(text, &r);
+    double s1 = 0, s3 = 0; /* SMTH1's Euler recurrence from TIME's initial 0 */
+    for (int i = 0; i < r.nrows; i++) {
+        double t = r.time[i];
+        assert_close(tr_at(&r, i, "g[1]"), t, 1e-12);          /* 0..2 onto 0..2 */
+        assert_close(tr_at(&r, i, "g[2]"), 5 * (t / 2), 1e-12); /* 0..2 onto 0..10 */
+        assert_close(tr_at(&r, i, "mapped[1]"), 2 * t, 1e-12);
+        assert_close(tr_at(&r, i, "mapped[2]"), 5 * t, 1e-12);
+        assert_close(tr_at(&r, i, "sm[1]"), s1, 1e-12);
+        assert_close(tr_at(&r, i, "sm[2]"), s3, 1e-12);
+        s1 += 0.5 * (t - s1) / 1;
+        s3 += 0.5 * (t - s3) / 3;
+        assert_close(tr_at(&r, i, "dl[1]"), t >= 0.5 ? t - 0.5 : 0, 1e-12);
+        assert_close(tr_at(&r, i, "dl[2]"), t >= 1 ? t - 1 : -1, 1e-12);
+    }
+    tr_free(&r);
+}
+
 /* Control variables a conversion left out: in a Vensim macro, TIME STEP$ and its kin are the
  * run's DT, STARTTIME and STOPTIME when the model has no such variable. */
 static void test_missing_control_variables(void **state)
@@ -393,6 +472,8 @@ int main(void)
         cmocka_unit_test(test_order_expressions),
         cmocka_unit_test(test_ramp_from_to),
         cmocka_unit_test(test_xmutil_names),
+        cmocka_unit_test(test_xmutil_vectors),
+        cmocka_unit_test(test_array_forms),
         cmocka_unit_test(test_missing_control_variables),
         cmocka_unit_test(test_newline_in_name),
     };
