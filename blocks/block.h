@@ -49,6 +49,9 @@ double *bk_buffer(const bk_ctx *ctx, double *handle, size_t n);
 
 /* Compiler services for lowering hooks (implemented in engine/compiler.c). */
 typedef struct bk_lower bk_lower;
+/* 1 when the model is in the Vensim dialect (a .mdl file, or XMILE that xmutil converted from
+ * one): a function XMILE shares with Vensim then means Vensim's. */
+int bk_vensim_dialect(bk_lower *L);
 /* A reference to a hidden variable holding the value expr had at the initial time. */
 ps_node *bk_hidden_initial(bk_lower *L, ps_node *expr);
 /* A reference to a hidden variable that holds, at each time, the value expr had one DT

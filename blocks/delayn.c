@@ -30,8 +30,19 @@ ps_node *bk_dly_delay_chain(bk_lower *L, ps_node *input, ps_node *time, ps_node 
     return contents && in ? bk_ref(L, out) : NULL;
 }
 
+static ps_node *delay_n_lower(bk_lower *L, ps_node *call);
+
 static ps_node *delayn_lower(bk_lower *L, ps_node *call)
 {
+    if (bk_vensim_dialect(L) && call->nargs == 4) {
+        /* xmutil writes Vensim's DELAY N(input, time, initial, n) as DELAYN(input, time, n,
+         * initial): in a model converted from Vensim it is Vensim's, whose later stages drain
+         * at the delay time their material entered with (tests/delays of the suite) */
+        ps_node *args[4] = {call->args[0], call->args[1], call->args[3], call->args[2]};
+        for (int i = 0; i < 4; i++)
+            call->args[i] = args[i];
+        return delay_n_lower(L, call);
+    }
     int n = bk_dly_order(L, call, 2, "DELAYN");
     if (n < 0)
         return NULL;

@@ -158,6 +158,8 @@ int bk_dim_size(bk_lower *L, const ps_node *n)
     return d < 0 ? -1 : L->cc->dims[d].size;
 }
 
+int bk_vensim_dialect(bk_lower *L) { return L->cc->vensim || L->cc->vensim_syntax; }
+
 int bk_var_dims(bk_lower *L, const ps_node *n, int *sizes, int max)
 {
     cc *c = L->cc;

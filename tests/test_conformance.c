@@ -792,9 +792,6 @@ static const struct {
     const char *xmile; /* the XMILE model, relative to the suite */
     const char *why;   /* shown in the report */
 } cf_known_apart[] = {
-    {"tests/delays/test_delays.xmile",
-     "the conversion wrote Vensim's DELAY N as XMILE's DELAYN, whose stages all drain at the "
-     "current delay time (the .mdl matches the reference, the .xmile does not)"},
     {"tests/input_functions/test_inputs.xmile",
      "the conversion wrote Vensim's PULSE(3, 2) as XMILE's PULSE(DT, 3, 2)"},
     {"tests/subscripted_delays/test_subscripted_delays.xmile",
