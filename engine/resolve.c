@@ -289,6 +289,22 @@ static int cc_resolve_gf_call(cc *c, int var, cc_eq *eq, ps_node *n, int init)
     return 1;
 }
 
+/* Whether n stands for a whole array in the equation of var: a name with a '*' subscript, or
+ * an arrayed variable named bare in an equation that is not arrayed. MIN(a[*], 3) is then
+ * XMILE's array form, the smallest of all, not the element-by-element MIN(a, b). */
+static int cc_whole_array(const cc *c, int var, const ps_node *n)
+{
+    if (n->kind != PS_NAME || !n->name)
+        return 0;
+    for (int i = 0; i < n->nargs; i++)
+        if (n->args[i]->kind == PS_STAR)
+            return 1;
+    if (n->nargs || c->vars[var].ndims)
+        return 0;
+    int v = cc_lookup_scoped(c, c->vars[var].scope, n->name);
+    return v >= 0 && c->vars[v].ndims > 0;
+}
+
 static void cc_resolve_call(cc *c, int var, cc_eq *eq, ps_node *n, int init)
 {
     if (n->ref_kind == REF_BLOCK) { /* a block's own helper, bound where it was made */
@@ -305,6 +321,10 @@ static void cc_resolve_call(cc *c, int var, cc_eq *eq, ps_node *n, int init)
     if (cc_resolve_gf_call(c, var, eq, n, init))
         return;
     int red = cc_reduction_kind(n->name, n->nargs);
+    if (!red && n->nargs == 2 && (strcmp(n->name, "min") == 0 || strcmp(n->name, "max") == 0))
+        for (int i = 0; i < 2; i++)
+            if (cc_whole_array(c, var, n->args[i]))
+                red = n->name[1] == 'i' ? CC_MIN : CC_MAX;
     if (red) {
         ps_node *a = n->args[0];
         if (red == CC_SIZE && a->kind == PS_NAME && a->nargs == 0 &&

@@ -78,8 +78,11 @@ static void test_array_functions(void **state)
         AUX("rank1", "RANK(a, 1)") AUX("rank2", "RANK(a, 2)") AUX("rank4", "RANK(a, 4)")
         AUX("rank_tie", "RANK(c, 1)") AUX("rank_tb1", "RANK(c, 1, tb)")
         AUX("rank_tb2", "RANK(c, 2, tb)") AUX("y_vmax", "VMAX(a[*])") AUX("y_vmin", "VMIN(a[*])")
-        AUX("y_vsum", "VSUM(a[*])") AUX("y_vprod", "VPROD(a[*])") AUX("y_elmcount", "ELMCOUNT(d)")
-        END;
+        AUX("y_vsum", "VSUM(a[*])") AUX("y_vprod", "VPROD(a[*])")
+        AUX("y_elmcount", "ELMCOUNT(d)") AUX("max_star2", "MAX(a[*], 3)")
+        AUX("min_bare2", "MIN(a, 3)") AUX("min_star2", "MIN(a[*], 1)")
+        "<aux name=\"each\"><dimensions><dim name=\"d\"/></dimensions><eqn>MIN(a, 3)</eqn>"
+        "</aux>\n" END;
     tr_rows r;
     run_text(text, &r);
     assert_const(&r, "mean_a", 21.0 / 4);
@@ -107,6 +110,14 @@ static void test_array_functions(void **state)
     assert_const(&r, "y_vsum", 21);
     assert_const(&r, "y_vprod", 480);
     assert_const(&r, "y_elmcount", 4);
+    /* two arguments, one of them a whole array: the array form, over every element */
+    assert_const(&r, "max_star2", 8);
+    assert_const(&r, "min_bare2", 2);
+    assert_const(&r, "min_star2", 1);
+    /* in an arrayed equation MIN(a, 3) is element by element: {3, 2, 3, 3} */
+    assert_const(&r, "each[1]", 3);
+    assert_const(&r, "each[2]", 2);
+    assert_const(&r, "each[4]", 3);
     tr_free(&r);
 }
 
