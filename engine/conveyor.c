@@ -231,6 +231,23 @@ static void cv_conveyor(cc *c, int s)
             cv_set_eq(c, leaks[j], text, &c->vars[leaks[j]].src->pos);
     }
 
+    /* from a queue the belt takes as much as fits each step, as one_at_a_time="false" says;
+     * XMILE's default, the front batch only, needs the queue's batches, which it does not
+     * keep apart */
+    for (int i = 0; cv->one_at_a_time && i < v->ninflows; i++)
+        for (int q = 0; q < c->nvars; q++) {
+            const cc_var *qv = &c->vars[q];
+            if (qv->v.kind != MD_STOCK || !qv->src || !qv->src->queue)
+                continue;
+            for (int j = 0; j < qv->noutflows; j++)
+                if (qv->outflows[j] == v->inflows[i])
+                    dg_warning(c->d, c->file, cv->pos.line, cv->pos.col, name,
+                               "takes as much from queue '%s' as fits each step, as "
+                               "one_at_a_time=\"false\" says; the front batch only (the "
+                               "default) is not supported",
+                               qv->v.name);
+        }
+
     /* the inflows, in order: never negative, none while arrested, together no more than the
      * inflow limit a time unit and than the room the capacity leaves once this step's
      * outflows have left */

@@ -880,6 +880,8 @@ static xm_conveyor *read_conveyor(xm_reader *r, xmlNode *n, const char *var)
         if (f && strcasecmp(f, "true") == 0)
             error(r, cv->pos, var, "conveyor option %s=\"true\" is not supported", flags[k]);
     }
+    const char *one = attr(r, n, "one_at_a_time");
+    cv->one_at_a_time = !(one && strcasecmp(one, "false") == 0);
     if (cv->sample)
         error(r, cv->sample_pos, var, "a conveyor's <sample> is not supported");
     if (!cv->len || !*cv->len)

@@ -67,6 +67,7 @@ typedef struct {
     const char *len, *capacity, *in_limit, *arrest, *sample;
     xm_pos len_pos, capacity_pos, in_limit_pos, arrest_pos, sample_pos, pos;
     int discrete, exponential_leak; /* the attributes (1 true) */
+    int one_at_a_time;    /* one_at_a_time: 1 unless "false" (XMILE's default) */
 } xm_conveyor;
 
 typedef struct {

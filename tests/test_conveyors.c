@@ -113,13 +113,14 @@ static void test_queue_limit_arrest(void **state)
         "<flow name=\"arriving\"><eqn>4</eqn></flow>\n<flow name=\"boarding\"/>\n"
         "<flow name=\"turned away\"><overflow/></flow>\n"
         "<stock name=\"belt\"><eqn>0</eqn><inflow>boarding</inflow><outflow>delivered</outflow>"
-        "<conveyor><len>2</len><in_limit>3</in_limit>"
+        "<conveyor one_at_a_time=\"false\"><len>2</len><in_limit>3</in_limit>"
         "<arrest>TIME &gt;= 5 AND TIME &lt; 6</arrest></conveyor></stock>\n"
         "<flow name=\"delivered\"/>\n"
         "<stock name=\"line\"><eqn>1</eqn><inflow>joining</inflow><outflow>leaving</outflow>"
         "<queue/></stock>\n<flow name=\"joining\"><eqn>2</eqn></flow>\n<flow name=\"leaving\"/>\n"
         "<stock name=\"slow\"><eqn>0</eqn><inflow>leaving</inflow><outflow>out</outflow>"
-        "<conveyor><len>1</len><in_limit>1.5</in_limit></conveyor></stock>\n"
+        "<conveyor one_at_a_time=\"false\"><len>1</len><in_limit>1.5</in_limit></conveyor>"
+        "</stock>\n"
         "<flow name=\"out\"/>\n" END;
     tr_rows r;
     run_text(text, &r);
@@ -189,6 +190,30 @@ static void test_errors(void **state)
                   "in 's': unexpected end of equation");
 }
 
+/* A conveyor fed by a queue without one_at_a_time="false" (XMILE's default takes only the
+ * queue's front batch, which SIMPLE does not keep apart) loads with a warning saying what it
+ * does instead. */
+static void test_queue_batches_warned(void **state)
+{
+    (void)state;
+    static const char text[] = HEAD SPECS(1, 1)
+        "<stock name=\"q\"><eqn>0</eqn><inflow>in</inflow><outflow>on</outflow><queue/></stock>\n"
+        "<flow name=\"in\"><eqn>1</eqn></flow>\n<flow name=\"on\"/>\n"
+        "<stock name=\"belt\"><eqn>0</eqn><inflow>on</inflow><outflow>off</outflow>"
+        "<conveyor><len>1</len></conveyor></stock>\n<flow name=\"off\"/>\n" END;
+    sd_diags *d = sd_diags_new();
+    sd_model *m = NULL;
+    assert_int_equal(sd_model_load_buffer(text, strlen(text), "test.xmile", d, &m), SD_OK);
+    assert_int_equal(sd_diags_errors(d), 0);
+    assert_int_equal(sd_diags_count(d), 1);
+    assert_non_null(strstr(sd_diags_message(d, 0),
+                           "warning: in 'belt': takes as much from queue 'q' as fits each step, "
+                           "as one_at_a_time=\"false\" says; the front batch only (the default) "
+                           "is not supported"));
+    sd_model_free(m);
+    sd_diags_free(d);
+}
+
 /* The example model: a queue, a conveyor with a leakage, and the array functions over its
  * elements; the numbers checked are the ones its comments work out. */
 static void test_example_model(void **state)
@@ -223,6 +248,7 @@ int main(void)
         cmocka_unit_test(test_queue_limit_arrest),
         cmocka_unit_test(test_arrayed),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_queue_batches_warned),
         cmocka_unit_test(test_example_model),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
