@@ -11,6 +11,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include "simple.h"
 #include "testmodel.h"
@@ -469,6 +471,47 @@ static void test_newline_in_name(void **state)
     tr_free(&r);
 }
 
+/* A Vensim name that holds a backslash before an n (Vensim writes it as it is) converts to
+ * XMILE with the backslash doubled, and reads back as itself, not as a line break. */
+static void test_backslash_n_converts(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/simple-test-nameXXXXXX", path[64];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/names.mdl", dir);
+    int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0600);
+    assert_true(fd >= 0);
+    static const char mdl[] = "\"Stock with \\n Newline\"= INTEG (2, 1) ~~|\n"
+                              "twice = \"Stock with \\n Newline\" * 2 ~~|\n"
+                              "INITIAL TIME = 0 ~~|\nFINAL TIME = 1 ~~|\nSAVEPER = 1 ~~|\n"
+                              "TIME STEP = 1 ~~|\n";
+    assert_int_equal(write(fd, mdl, strlen(mdl)), (ssize_t)strlen(mdl));
+    close(fd);
+    char *xml = NULL;
+    size_t len = 0;
+    FILE *out = open_memstream(&xml, &len);
+    assert_non_null(out);
+    sd_diags *d = sd_diags_new();
+    int rc = sd_model_convert(path, out, d);
+    fclose(out);
+    unlink(path);
+    rmdir(dir);
+    if (rc != SD_OK)
+        sd_diags_print(d, stderr);
+    assert_int_equal(rc, SD_OK);
+    assert_non_null(strstr(xml, "name=\"Stock with \\\\n Newline\""));
+    tr_rows r;
+    memset(&r, 0, sizeof r);
+    r.m = tm_load_buffer(xml, len, "converted.xmile");
+    int found = 0;
+    for (int i = 0; i < sd_model_var_count(r.m); i++)
+        found |= strcmp(sd_model_var_name(r.m, i), "Stock with \\n Newline") == 0;
+    assert_true(found);
+    sd_model_free(r.m);
+    sd_diags_free(d);
+    free(xml);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -487,6 +530,7 @@ int main(void)
         cmocka_unit_test(test_array_forms),
         cmocka_unit_test(test_missing_control_variables),
         cmocka_unit_test(test_newline_in_name),
+        cmocka_unit_test(test_backslash_n_converts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
