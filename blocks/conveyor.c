@@ -181,7 +181,7 @@ static double conveyor_eval(const bk_ctx *ctx, const double *args, int nargs, do
 const bk_block bk_conveyor = {
     .name = "conveyor",
     .min_args = A_LEAKS,
-    .max_args = A_LEAKS + 3 * 60,
+    .max_args = A_LEAKS + 3 * 60, /* engine/conveyor.c allows 60 leakages */
     .flags = BK_TIME_VARYING | BK_HELD,
     .eval_state = conveyor_eval,
     .n_state = CV_NSTATE,

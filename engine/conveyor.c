@@ -16,6 +16,9 @@
 
 #include "diag.h"
 
+/* leakages a conveyor may have: the belt block's arguments hold three for each */
+#define CC_CONVEYOR_MAX_LEAKS 60
+
 /* Prints name into f as a quoted equation name. */
 static void cv_name(FILE *f, const char *name)
 {
@@ -184,6 +187,11 @@ static void cv_conveyor(cc *c, int s)
     }
     if (normal < 0) {
         cc_error_at(c, s, NULL, NULL, "a conveyor needs an outflow that is not a leakage");
+        return;
+    }
+    if (nleak > CC_CONVEYOR_MAX_LEAKS) {
+        cc_error_at(c, s, NULL, NULL, "a conveyor may have at most %d leakages, not %d",
+                    CC_CONVEYOR_MAX_LEAKS, nleak);
         return;
     }
     for (int j = 0; j < nleak; j++) {
