@@ -8,7 +8,10 @@
  * The belt is a queue of batches, one for each step's inflow, in a buffer of the simulation's
  * (bk_buffer) sized at the initial time for the transit time then and doubled when a longer
  * transit time needs more. A batch keeps the transit time it entered with (the speed of the
- * belt does not change under it); batches leave in the order they came. */
+ * belt does not change under it); batches leave in the order they came.
+ *
+ * Also QUEUE_FRONT, the batch at the front of a queue, for a conveyor that takes one batch of
+ * its queue a step (one_at_a_time, XMILE's default). */
 #include "block.h"
 
 #include <math.h>
@@ -188,4 +191,82 @@ const bk_block bk_conveyor = {
     .synopsis = "CONVEYOR(which, initial, inflow before, len, len before, arrest, leaks...): "
                 "a conveyor's outflow (which 0) or leakage, written by the reader of "
                 "<conveyor>",
+};
+
+/* ---- the front of a queue ---- */
+
+/* The state of a QUEUE_FRONT call, zero at the start of each run: */
+enum {
+    QF_DONE,  /* the step whose front is in QF_OUT, + 1 (0: none yet) */
+    QF_BUF,   /* the buffer's handle: a ring of batch amounts */
+    QF_CAP,   /* batches the ring holds */
+    QF_HEAD,  /* the front batch's place */
+    QF_COUNT, /* batches queued */
+    QF_OUT,   /* the front batch in that step, a rate (amount / DT) */
+    QF_NSTATE
+};
+
+/* args: the queue's initial value (one batch), its inflow and its outflows of the step before
+ * (PREVIOUS), its inflow now. Each step's inflow is a batch; what the outflows took comes off
+ * the front; the front is the oldest batch left, or this step's inflow when none is. */
+static double queue_front_eval(const bk_ctx *ctx, const double *args, int nargs, double *state)
+{
+    (void)nargs;
+    double dt = ctx->dt, k = floor((ctx->step_time - ctx->start) / dt + 1e-6);
+    if (k < 0)
+        k = 0;
+    for (int i = 0; i < 4; i++)
+        if (isnan(args[i]))
+            return NAN;
+    if (state[QF_DONE] == 0) {
+        state[QF_CAP] = 16;
+        if (!bk_buffer(ctx, &state[QF_BUF], 16))
+            return NAN;
+    }
+    if (k + 1 > state[QF_DONE] && (ctx->official || ctx->initial || state[QF_DONE] == 0)) {
+        double *ring = bk_buffer(ctx, &state[QF_BUF], (size_t)state[QF_CAP]);
+        if (!ring)
+            return NAN;
+        int first = state[QF_DONE] == 0;
+        double in = first ? args[0] : args[1] * dt; /* the batch that joins now */
+        if (in > 0) {
+            long cap = (long)state[QF_CAP];
+            if ((long)state[QF_COUNT] == cap) {
+                ring = bk_buffer(ctx, &state[QF_BUF], (size_t)(2 * cap));
+                if (!ring)
+                    return NAN;
+                for (long i = 0; i < (long)state[QF_HEAD]; i++)
+                    ring[cap + i] = ring[i];
+                state[QF_CAP] = (double)(2 * cap);
+            }
+            long at = ((long)state[QF_HEAD] + (long)state[QF_COUNT]) % (long)state[QF_CAP];
+            ring[at] = in;
+            state[QF_COUNT] += 1;
+        }
+        double taken = first ? 0 : args[2] * dt, eps = 1e-12 * (fabs(taken) + 1);
+        while (taken > 0 && state[QF_COUNT] > 0) {
+            double *front = &ring[(long)state[QF_HEAD]];
+            double t = fmin(*front, taken);
+            *front -= t;
+            taken -= t;
+            if (*front <= eps) {
+                state[QF_HEAD] = (double)(((long)state[QF_HEAD] + 1) % (long)state[QF_CAP]);
+                state[QF_COUNT] -= 1;
+            }
+        }
+        state[QF_OUT] = state[QF_COUNT] > 0 ? ring[(long)state[QF_HEAD]] / dt : args[3];
+        state[QF_DONE] = k + 1;
+    }
+    return state[QF_OUT];
+}
+
+const bk_block bk_queue_front = {
+    .name = "queue_front",
+    .min_args = 4,
+    .max_args = 4,
+    .flags = BK_TIME_VARYING | BK_HELD,
+    .eval_state = queue_front_eval,
+    .n_state = QF_NSTATE,
+    .synopsis = "QUEUE_FRONT(initial, inflow before, outflow before, inflow): the batch at a "
+                "queue's front, as a rate, written by the reader of <queue/>",
 };

@@ -2,7 +2,8 @@
  * equations the rest of the compiler knows, right after parsing (prefix cc_). A conveyor's
  * outflow and leakages become calls of the belt block (blocks/conveyor.c) fed with the inflow
  * of the step before; its inflows are held to the capacity, the inflow limit and the arrest; a
- * queue's outflows take all it has, in order, what a first one cannot take going to the next.
+ * queue's first outflow asks for all it has (or its front batch, QUEUE_FRONT, when a conveyor
+ * takes one a step), and what a conveyor holds back of that goes to its overflows.
  * The stocks stay stocks: they integrate these flows as any stock does.
  *
  * Not here: discrete conveyors, exponential leakage, batch integrity and <sample> (refused by
@@ -116,31 +117,87 @@ static void cv_wrap_eq(cc *c, int var, const char *template)
     c->vars[var].v.is_constant = 0;
 }
 
-/* A queue: each outflow in order takes what the queue holds and receives this step, less what
- * the outflows before it took; with nothing downstream to hold it back the first takes all. */
+/* Whether flow f is an inflow of a conveyor that takes one batch of its queue a step
+ * (one_at_a_time, XMILE's default). */
+static int cv_takes_batches(const cc *c, int f)
+{
+    for (int i = 0; i < c->nvars; i++) {
+        const cc_var *v = &c->vars[i];
+        if (v->v.kind != MD_STOCK || !v->src || !v->src->conveyor ||
+            !v->src->conveyor->one_at_a_time)
+            continue;
+        for (int k = 0; k < v->ninflows; k++)
+            if (v->inflows[k] == f)
+                return 1;
+    }
+    return 0;
+}
+
+/* Prints the sum of the flows list[0..n) into f, each with sign (" + " or " - "). */
+static void cv_flows(FILE *f, const cc *c, const int *list, int n, const char *sign)
+{
+    for (int i = 0; i < n; i++) {
+        fputs(sign, f);
+        cv_name(f, c->vars[list[i]].v.name);
+    }
+}
+
+/* A queue: its first outflow asks for all the queue holds and receives this step (only the
+ * front batch when a conveyor downstream takes one a step); what downstream holds back of
+ * that (a conveyor's capacity, inflow limit, arrest) goes to the next outflow, an overflow,
+ * which then takes all the rest, and so on; what none takes stays queued. */
 static void cv_queue(cc *c, int s)
 {
     const cc_var *q = &c->vars[s];
+    if (q->noutflows < 1)
+        return;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) {
+        c->failed_alloc = 1;
+        return;
+    }
+    /* what the first outflow asks for */
+    int batches = cv_takes_batches(c, q->outflows[0]);
+    fputs(batches ? "MIN(" : "(", f);
+    cv_name(f, q->v.name);
+    fputs(" / DT", f);
+    cv_flows(f, c, q->inflows, q->ninflows, " + ");
+    if (batches) {
+        fputs(", QUEUE_FRONT(INIT(", f);
+        cv_name(f, q->v.name);
+        fputs("), PREVIOUS(0", f);
+        cv_flows(f, c, q->inflows, q->ninflows, " + ");
+        fputs(", 0), PREVIOUS(0", f);
+        cv_flows(f, c, q->outflows, q->noutflows, " + ");
+        fputs(", 0), 0", f);
+        cv_flows(f, c, q->inflows, q->ninflows, " + ");
+        fputs(")", f);
+    }
+    fputs(")", f);
+    char *request = cv_text(c, f, &buf);
+    if (!request)
+        return;
     for (int j = 0; j < q->noutflows; j++) {
-        char *buf = NULL;
-        size_t len = 0;
-        FILE *f = open_memstream(&buf, &len);
+        buf = NULL;
+        f = open_memstream(&buf, &len);
         if (!f) {
             c->failed_alloc = 1;
             return;
         }
-        fputs("MAX(0, ", f);
-        cv_name(f, q->v.name);
-        fputs(" / DT", f);
-        for (int i = 0; i < q->ninflows; i++) {
-            fputs(" + ", f);
-            cv_name(f, c->vars[q->inflows[i]].v.name);
+        if (j == 0) {
+            fprintf(f, "MAX(0, %s)", request);
+        } else {
+            fputs("IF 0", f);
+            cv_flows(f, c, q->outflows, j, " + ");
+            fprintf(f, " < %s THEN MAX(0, ", request);
+            cv_name(f, q->v.name);
+            fputs(" / DT", f);
+            cv_flows(f, c, q->inflows, q->ninflows, " + ");
+            cv_flows(f, c, q->outflows, j, " - ");
+            fputs(") ELSE 0", f);
         }
-        for (int i = 0; i < j; i++) {
-            fputs(" - ", f);
-            cv_name(f, c->vars[q->outflows[i]].v.name);
-        }
-        fputs(")", f);
         char *text = cv_text(c, f, &buf);
         int o = c->vars[s].outflows[j];
         if (text)
@@ -238,23 +295,6 @@ static void cv_conveyor(cc *c, int s)
         if (text)
             cv_set_eq(c, leaks[j], text, &c->vars[leaks[j]].src->pos);
     }
-
-    /* from a queue the belt takes as much as fits each step, as one_at_a_time="false" says;
-     * XMILE's default, the front batch only, needs the queue's batches, which it does not
-     * keep apart */
-    for (int i = 0; cv->one_at_a_time && i < v->ninflows; i++)
-        for (int q = 0; q < c->nvars; q++) {
-            const cc_var *qv = &c->vars[q];
-            if (qv->v.kind != MD_STOCK || !qv->src || !qv->src->queue)
-                continue;
-            for (int j = 0; j < qv->noutflows; j++)
-                if (qv->outflows[j] == v->inflows[i])
-                    dg_warning(c->d, c->file, cv->pos.line, cv->pos.col, name,
-                               "takes as much from queue '%s' as fits each step, as "
-                               "one_at_a_time=\"false\" says; the front batch only (the "
-                               "default) is not supported",
-                               qv->v.name);
-        }
 
     /* the inflows, in order: never negative, none while arrested, together no more than the
      * inflow limit a time unit and than the room the capacity leaves once this step's

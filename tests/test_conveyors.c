@@ -190,28 +190,44 @@ static void test_errors(void **state)
                   "in 's': unexpected end of equation");
 }
 
-/* A conveyor fed by a queue without one_at_a_time="false" (XMILE's default takes only the
- * queue's front batch, which SIMPLE does not keep apart) loads with a warning saying what it
- * does instead. */
-static void test_queue_batches_warned(void **state)
+/* A conveyor takes one batch of its queue a step (one_at_a_time, XMILE's default), or as
+ * much as fits (one_at_a_time="false"). 4 arrive at times 0 and 1, DT 1, the belt takes at
+ * most 3 a step. One batch a step: 3 of the first; the 1 left of it (not the 4 behind it);
+ * 3 of the second; its last 1. As much as fits: 3, 3, then the 2 left. With an overflow, what
+ * the belt's limit holds back of the front batch overflows: 1 each time. */
+static void test_queue_batches(void **state)
 {
     (void)state;
-    static const char text[] = HEAD SPECS(1, 1)
-        "<stock name=\"q\"><eqn>0</eqn><inflow>in</inflow><outflow>on</outflow><queue/></stock>\n"
-        "<flow name=\"in\"><eqn>1</eqn></flow>\n<flow name=\"on\"/>\n"
-        "<stock name=\"belt\"><eqn>0</eqn><inflow>on</inflow><outflow>off</outflow>"
-        "<conveyor><len>1</len></conveyor></stock>\n<flow name=\"off\"/>\n" END;
-    sd_diags *d = sd_diags_new();
-    sd_model *m = NULL;
-    assert_int_equal(sd_model_load_buffer(text, strlen(text), "test.xmile", d, &m), SD_OK);
-    assert_int_equal(sd_diags_errors(d), 0);
-    assert_int_equal(sd_diags_count(d), 1);
-    assert_non_null(strstr(sd_diags_message(d, 0),
-                           "warning: in 'belt': takes as much from queue 'q' as fits each step, "
-                           "as one_at_a_time=\"false\" says; the front batch only (the default) "
-                           "is not supported"));
-    sd_model_free(m);
-    sd_diags_free(d);
+#define LINE(q, in, out, over, belt, off, attr, overflow)                                     \
+    "<stock name=\"" q "\"><eqn>0</eqn><inflow>" in "</inflow><outflow>" out "</outflow>"      \
+    overflow "<queue/></stock>\n<flow name=\"" in "\"><eqn>IF TIME &lt; 2 THEN 4 ELSE 0</eqn>" \
+    "</flow>\n<flow name=\"" out "\"/>\n"                                                      \
+    "<stock name=\"" belt "\"><eqn>0</eqn><inflow>" out "</inflow><outflow>" off "</outflow>"  \
+    "<conveyor" attr "><len>1</len><in_limit>3</in_limit></conveyor></stock>\n"              \
+    "<flow name=\"" off "\"/>\n"
+    static const char text[] = HEAD SPECS(5, 1)
+        LINE("q1", "in1", "out1", "", "b1", "off1", "", "")
+        LINE("q2", "in2", "out2", "", "b2", "off2", " one_at_a_time=\"false\"", "")
+        LINE("q3", "in3", "out3", "", "b3", "off3", "", "<outflow>over3</outflow>")
+        "<flow name=\"over3\"><overflow/></flow>\n" END;
+#undef LINE
+    static const double one[] = {3, 1, 3, 1, 0, 0}, q_one[] = {0, 1, 4, 1, 0, 0};
+    static const double all[] = {3, 3, 2, 0, 0, 0}, q_all[] = {0, 1, 2, 0, 0, 0};
+    static const double out3[] = {3, 3, 0, 0, 0, 0}, over3[] = {1, 1, 0, 0, 0, 0};
+    tr_rows r;
+    run_text(text, &r);
+    assert_int_equal(r.nrows, 6);
+    for (int i = 0; i < r.nrows; i++) {
+        assert_close(tr_at(&r, i, "out1"), one[i], 1e-12);
+        assert_close(tr_at(&r, i, "q1"), q_one[i], 1e-12);
+        assert_close(tr_at(&r, i, "out2"), all[i], 1e-12);
+        assert_close(tr_at(&r, i, "q2"), q_all[i], 1e-12);
+        assert_close(tr_at(&r, i, "out3"), out3[i], 1e-12);
+        assert_close(tr_at(&r, i, "over3"), over3[i], 1e-12);
+        assert_close(tr_at(&r, i, "q3"), 0, 1e-12);
+        assert_close(tr_at(&r, i, "off1"), i ? one[i - 1] : 0, 1e-12); /* a step later */
+    }
+    tr_free(&r);
 }
 
 /* The example model: a queue, a conveyor with a leakage, and the array functions over its
@@ -248,7 +264,7 @@ int main(void)
         cmocka_unit_test(test_queue_limit_arrest),
         cmocka_unit_test(test_arrayed),
         cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_queue_batches_warned),
+        cmocka_unit_test(test_queue_batches),
         cmocka_unit_test(test_example_model),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
