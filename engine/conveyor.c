@@ -6,8 +6,8 @@
  * takes one a step), and what a conveyor holds back of that goes to its overflows.
  * The stocks stay stocks: they integrate these flows as any stock does.
  *
- * Not here: discrete conveyors, exponential leakage, batch integrity and <sample> (refused by
- * the reader), leak integers (warned), ovens (isee's, not XMILE 1.0's).
+ * Not here: discrete conveyors, exponential leakage and batch integrity (refused by the
+ * reader), leak integers (warned), ovens (isee's, not XMILE 1.0's).
  */
 #include "compile.h"
 
@@ -215,7 +215,8 @@ static void cv_conveyor(cc *c, int s)
     if (!cv->len || !cv_check(c, name, cv->len, &cv->len_pos) ||
         (cv->capacity && !cv_check(c, name, cv->capacity, &cv->capacity_pos)) ||
         (cv->in_limit && !cv_check(c, name, cv->in_limit, &cv->in_limit_pos)) ||
-        (cv->arrest && !cv_check(c, name, cv->arrest, &cv->arrest_pos)))
+        (cv->arrest && !cv_check(c, name, cv->arrest, &cv->arrest_pos)) ||
+        (cv->sample && !cv_check(c, name, cv->sample, &cv->sample_pos)))
         return;
     if (v->noutflows < 1) {
         cc_error_at(c, s, NULL, NULL, "a conveyor needs an outflow");
@@ -277,7 +278,17 @@ static void cv_conveyor(cc *c, int s)
         fputs(" + ", f);
         cv_name(f, c->vars[v->inflows[i]].v.name);
     }
-    fprintf(f, ", 0), (%s), PREVIOUS((%s), (%s)), (%s)", cv->len, cv->len, cv->len,
+    /* the transit time, taken anew only while <sample> is true when there is one */
+    const char *transit = cv->sample ? ar_printf(c->a, "SAMPLE_IF_TRUE((%s), (%s), (%s))",
+                                                 cv->sample, cv->len, cv->len)
+                                     : cv->len;
+    if (!transit) {
+        fclose(f);
+        free(buf);
+        c->failed_alloc = 1;
+        return;
+    }
+    fprintf(f, ", 0), (%s), PREVIOUS((%s), (%s)), (%s)", transit, transit, transit,
             cv->arrest ? cv->arrest : "0");
     for (int j = 0; j < nleak; j++) {
         const xm_var *x = c->vars[leaks[j]].src;

@@ -853,7 +853,8 @@ static void read_module(xm_reader *r, xmlNode *n, xm_var *v)
 }
 
 /* A stock's <conveyor>: <len> (required), <capacity>, <in_limit>, <arrest>, <sample>, and
- * the attributes; what SIMPLE does not compute is refused here rather than run otherwise. */
+ * the attributes; the options SIMPLE does not compute are refused here rather than run
+ * otherwise. */
 static xm_conveyor *read_conveyor(xm_reader *r, xmlNode *n, const char *var)
 {
     xm_conveyor *cv = alloc(r, 1, sizeof *cv);
@@ -882,8 +883,6 @@ static xm_conveyor *read_conveyor(xm_reader *r, xmlNode *n, const char *var)
     }
     const char *one = attr(r, n, "one_at_a_time");
     cv->one_at_a_time = !(one && strcasecmp(one, "false") == 0);
-    if (cv->sample)
-        error(r, cv->sample_pos, var, "a conveyor's <sample> is not supported");
     if (!cv->len || !*cv->len)
         error(r, cv->pos, var, "a <conveyor> needs its transit time, <len>");
     return cv;

@@ -165,6 +165,34 @@ static void test_arrayed(void **state)
     tr_free(&r);
 }
 
+/* <sample>: the transit time is taken anew only while it is true. DT 1, TIME loaded, a
+ * transit time of 2 that becomes 4 at time 3: batches keep the time they entered with, so
+ * those of times 0 to 2 leave after 2 and the later ones after 4 (nothing leaves at 5 and 6).
+ * Sampled only from time 5, the 2 holds for the batches of times 3 and 4 too, and nothing
+ * leaves at 7 and 8. */
+static void test_sample(void **state)
+{
+    (void)state;
+    static const char text[] = HEAD SPECS(11, 1)
+        "<aux name=\"T\"><eqn>2 + STEP(2, 3)</eqn></aux>\n"
+        "<stock name=\"every\"><eqn>0</eqn><inflow>in1</inflow><outflow>out1</outflow>"
+        "<conveyor><len>T</len></conveyor></stock>\n"
+        "<flow name=\"in1\"><eqn>TIME</eqn></flow>\n<flow name=\"out1\"/>\n"
+        "<stock name=\"sampled\"><eqn>0</eqn><inflow>in2</inflow><outflow>out2</outflow>"
+        "<conveyor><len>T</len><sample>TIME &gt;= 5</sample></conveyor></stock>\n"
+        "<flow name=\"in2\"><eqn>TIME</eqn></flow>\n<flow name=\"out2\"/>\n" END;
+    static const double every[] = {0, 0, 0, 1, 2, 0, 0, 3, 4, 5, 6, 7};
+    static const double sampled[] = {0, 0, 0, 1, 2, 3, 4, 0, 0, 5, 6, 7};
+    tr_rows r;
+    run_text(text, &r);
+    assert_int_equal(r.nrows, 12);
+    for (int i = 0; i < r.nrows; i++) {
+        assert_close(tr_at(&r, i, "out1"), every[i], 1e-12);
+        assert_close(tr_at(&r, i, "out2"), sampled[i], 1e-12);
+    }
+    tr_free(&r);
+}
+
 /* What a conveyor needs, and what SIMPLE does not compute, each refused by name. */
 static void test_errors(void **state)
 {
@@ -263,6 +291,7 @@ int main(void)
         cmocka_unit_test(test_students),
         cmocka_unit_test(test_queue_limit_arrest),
         cmocka_unit_test(test_arrayed),
+        cmocka_unit_test(test_sample),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_queue_batches),
         cmocka_unit_test(test_example_model),
