@@ -42,8 +42,9 @@ pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(FREEXL REQUIRED IMPORTED_TARGET freexl)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)
-if(SIMPLE_SHOCK)
-  # the mount design tool's search (mountlib/design.c): COBYLA
+if(SIMPLE_SHOCK OR SIMPLE_STUDIES)
+  # the searches of the mount design tool (mountlib/design.c: COBYLA) and of calibration
+  # (studies/calibrate.c: PRAXIS, BOBYQA, Nelder-Mead)
   pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 endif()
 
@@ -110,9 +111,11 @@ if(SIMPLE_STUDIES)
   file(GLOB STUDIES_SOURCES CONFIGURE_DEPENDS studies/*.c)
   add_library(simple_studies_objects OBJECT ${STUDIES_SOURCES})
   target_include_directories(simple_studies_objects PRIVATE studies)
-  target_link_libraries(simple_studies_objects PRIVATE simple_engine PkgConfig::GSL)
+  target_link_libraries(simple_studies_objects PRIVATE simple_engine PkgConfig::GSL
+                        PkgConfig::NLOPT)
   simple_public_library(simple_studies simple_studies_objects studies/studies.h studies)
-  target_link_libraries(simple_studies INTERFACE simple_engine PkgConfig::GSL Threads::Threads m)
+  target_link_libraries(simple_studies INTERFACE simple_engine PkgConfig::GSL PkgConfig::NLOPT
+                        Threads::Threads m)
   if(SIMPLE_WITH_MPI)
     find_package(MPI COMPONENTS C)
   endif()
