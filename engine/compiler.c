@@ -420,7 +420,7 @@ static void cc_parse_all(cc *c)
     int n = c->nvars;
     for (int i = 0; i < n; i++) {
         cc_var *v = &c->vars[i];
-        if (v->v.kind == MD_GF || !v->src)
+        if (v->v.kind == MD_GF || !v->src || v->driven)
             continue;
         const xm_var *x = v->src;
         if (v->elems) {
@@ -566,6 +566,16 @@ static ps_node *cc_lower_node(bk_lower *L, ps_node *n, const cc_lower_env *env)
 {
     if (!n)
         return NULL;
+    if (n->kind == PS_NAME && n->nargs == 0 && n->ref_kind == 0 && n->name &&
+        strcmp(n->name, "self") == 0) {
+        /* XMILE's SELF: the variable whose equation this is (PREVIOUS(SELF, 0), SIZE(SELF)),
+         * bound before the blocks move it into helpers of their own; a variable called Self
+         * is still itself */
+        char buf[1100];
+        snprintf(buf, sizeof buf, "%sself", L->cc->vars[L->var].scope);
+        if (cc_lookup(L->cc, buf) < 0)
+            return cc_name_node(L, L->var, n->offset);
+    }
     for (int i = 0; i < n->nargs; i++) {
         n->args[i] = cc_lower_node(L, n->args[i], env);
         if (!n->args[i])
@@ -1073,7 +1083,9 @@ int md_compile(sd_model *m, const xm_file *f, ar_arena *scratch, sd_diags *d)
         cc_scope root = {"", "", 0};
         cc_collect_model(&c, f, &f->models[0], root);
         cc_link_flows(&c);
+        cc_conveyor_mark(&c);
         cc_parse_all(&c);
+        cc_conveyors(&c);
         cc_lower_all(&c, f);
         /* names are resolved even after syntax errors elsewhere, so that a user sees every
          * unknown name at once; ordering needs a model whose names all resolved */

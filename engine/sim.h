@@ -37,6 +37,15 @@ typedef struct {
     char dir[4096];        /* the cache folder */
     char log[4400];        /* the compiler's messages on NT_COMPILE_FAILED */
 } sim_job;
+/* The buffers blocks ask for (bk_buffer), one per call that needs one: kept across runs. */
+struct bk_heap {
+    struct sim_buf {
+        const double *owner; /* the state slot naming it (its address in v, which never moves) */
+        double *p;           /* the doubles (malloc'd) */
+        int cap;             /* how many */
+    } *bufs;
+    int n, cap;
+};
 
 struct sd_sim {
     const sd_model *m;     /* the compiled model (shared, read-only) */
@@ -90,6 +99,7 @@ struct sd_sim {
     double native_look;    /* VM instructions a run must execute for AUTO to want native code
                               (SIM_NATIVE_LOOK; tests set another) */
     int loop_min;          /* tests: nt_run.loop_min (0: the generator's choice) */
+    bk_heap heap;          /* buffers of blocks whose state has no fixed size (bk_buffer) */
 };
 
 /* Waits for the background job (if any) to stop reading the simulation: its compiler is left
