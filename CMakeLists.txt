@@ -171,6 +171,7 @@ foreach(src ${CLI_SOURCES})
 endforeach()
 add_executable(simple ${CLI_SOURCES})
 target_include_directories(simple PRIVATE tools/cli)
+target_compile_definitions(simple PRIVATE SIMPLE_VERSION="${PROJECT_VERSION}")
 # option tables (options.c) leave zero the fields a row does not need
 target_compile_options(simple PRIVATE -Wno-missing-field-initializers)
 target_link_libraries(simple PRIVATE simple_engine)
@@ -268,6 +269,7 @@ if(CMOCKA_FOUND)
       SIMPLE_BINARY="$<TARGET_FILE:simple>"
       SIMPLE_CONFORMANCE_DIR="${SIMPLE_CONFORMANCE_DIR}"
       SIMPLE_MPIEXEC="${SIMPLE_MPIEXEC}"
+      SIMPLE_VERSION="${PROJECT_VERSION}"
       $<$<BOOL:${SIMPLE_SHOCK}>:SIMPLE_SHOCK>)
     add_test(NAME ${name} COMMAND ${name})
     # compiled native code goes to the build folder, never to the user's cache

@@ -672,20 +672,11 @@ static void cc_assign_slots(cc *c)
 
 static sd_method cc_method(cc *c, const char *name)
 {
-    if (!name || !*name || strcasecmp(name, "euler") == 0)
+    if (!name || !*name)
         return SD_EULER;
-    if (strcasecmp(name, "rk4") == 0)
-        return SD_RK4;
-    if (strcasecmp(name, "rk2") == 0)
-        return SD_RK2;
-    if (strcasecmp(name, "rk45") == 0 || strcasecmp(name, "rk4auto") == 0)
-        return SD_RK45;
-    if (strcasecmp(name, "gear") == 0 || strcasecmp(name, "cvode") == 0)
-        return SD_CVODE;
-    if (strcasecmp(name, "cvode-adams") == 0)
-        return SD_CVODE_ADAMS;
-    if (strcasecmp(name, "rk2-heun") == 0)
-        return SD_RK2_HEUN;
+    int m = sd_method_parse(name); /* the command line's --method reads the same names */
+    if (m >= 0)
+        return (sd_method)m;
     dg_warning(c->d, c->file, 0, 0, NULL, "unknown integration method '%s': using Euler", name);
     return SD_EULER;
 }

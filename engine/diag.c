@@ -119,3 +119,11 @@ void sd_diags_note(sd_diags *d, const char *file, int line, int col, const char 
     dg_record(d, 2, file, line, col, NULL, fmt, ap);
     va_end(ap);
 }
+
+void sd_diags_warning(sd_diags *d, const char *file, int line, int col, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    dg_record(d, 1, file, line, col, NULL, fmt, ap);
+    va_end(ap);
+}

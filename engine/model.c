@@ -2,6 +2,7 @@
  * variables, specs and listings. The compiled model is never changed by a simulation. */
 #include "model.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -182,6 +183,66 @@ int sd_model_find_columns(const sd_model *m, const char *name, int *count)
     return -1;
 }
 
+/* The first column of the visible variable whose canonical name is canon, and *count, or -1. */
+static int md_var_columns(const sd_model *m, const char *canon, int *count)
+{
+    for (int i = 0; i < m->noutputs; i++)
+        if (strcmp(m->vars[m->outputs[i]].canon, canon) == 0) {
+            int n = 0;
+            while (i + n < m->noutputs && m->outputs[i + n] == m->outputs[i])
+                n++;
+            *count = n;
+            return i;
+        }
+    return -1;
+}
+
+const char *sd_model_unknown(const sd_model *m, const char *name, char *buf, size_t size)
+{
+    const char *br = strchr(name, '[');
+    const char *close = br ? strchr(br, ']') : NULL;
+    if (close) {
+        const char *rest = close + 1;
+        while (*rest == ' ' || *rest == '\t')
+            rest++;
+        if (*rest) {
+            snprintf(buf, size, "'%s': nothing may follow the ']' of a subscript ('%s')", name,
+                     rest);
+            return buf;
+        }
+    }
+    char base[512], canon[512];
+    snprintf(base, sizeof base, "%.*s", br ? (int)(br - name) : (int)strlen(name), name);
+    ps_canonical_buf(base, canon, sizeof canon);
+    int count, first = md_var_columns(m, canon, &count);
+    const char **names = malloc(((size_t)m->noutputs + 1) * sizeof *names);
+    int n = 0;
+    const char *near = NULL;
+    if (first >= 0 && br) { /* the variable is there: the element is not */
+        const md_var *v = &m->vars[m->outputs[first]];
+        if (v->ndims == 0) {
+            snprintf(buf, size, "'%s' is not an array: '%s' names it", name, v->name);
+            free(names);
+            return buf;
+        }
+        for (int k = 0; names && k < count; k++)
+            names[n++] = m->out_name[first + k];
+        near = sd_suggest(name, names, n);
+        snprintf(buf, size, "'%s' has no element %s%s%s%s", v->name, br, near ? "; did you mean '" : "",
+                 near ? near : "", near ? "'?" : "");
+        free(names);
+        return buf;
+    }
+    for (int i = 0; names && i < m->noutputs; i++)
+        if (i == 0 || m->outputs[i] != m->outputs[i - 1])
+            names[n++] = m->vars[m->outputs[i]].name;
+    near = sd_suggest(base, names, n);
+    snprintf(buf, size, "unknown variable '%s'%s%s%s%s", name, near ? "; did you mean '" : "",
+             near ? near : "", near && br ? br : "", near ? "'?" : "");
+    free(names);
+    return buf;
+}
+
 static const char *md_kind_name(md_kind k)
 {
     switch (k) {
@@ -256,6 +317,8 @@ static int md_element_of(const sd_model *m, const md_var *v, const char *subs)
                 e = j;
         if (e < 0 || (p[len] != ',' && k + 1 < v->ndims) || (p[len] != ']' && k + 1 == v->ndims))
             return -1;
+        if (k + 1 == v->ndims && p[len + 1 + strspn(p + len + 1, " \t")])
+            return -1; /* something after the ']' */
         flat = flat * dim->size + e;
         p += len + 1;
     }
@@ -276,8 +339,18 @@ int md_find_tables(const sd_model *m, const char *name, const char *who, int *fr
         if (strcmp(m->vars[i].canon, buf) == 0)
             owner = i;
     if (owner < 0 || m->vars[owner].gf < 0) {
-        dg_error(d, NULL, 0, 0, NULL, "%s%s'%s' is not a graphical function of %s", pre, sep,
-                 name, m->path);
+        const char *near = NULL;
+        const char **names = owner < 0 ? malloc((size_t)(m->nvars + 1) * sizeof *names) : NULL;
+        int n = 0;
+        for (int i = 0; names && i < m->nvars; i++)
+            if (m->vars[i].gf >= 0 && m->vars[i].kind != MD_HELPER)
+                names[n++] = m->vars[i].name;
+        if (names)
+            near = sd_suggest(base, names, n);
+        dg_error(d, NULL, 0, 0, NULL, "%s%s'%s' is not a graphical function of %s%s%s%s%s", pre,
+                 sep, name, m->path, near ? "; did you mean '" : "", near ? near : "",
+                 near && bracket ? bracket : "", near ? "'?" : "");
+        free(names);
         return -1;
     }
     /* an array of tables (one per element) owns consecutive entries of the table list */
@@ -372,9 +445,24 @@ const char *sd_method_name(sd_method method)
 
 int sd_method_parse(const char *name)
 {
+    /* the spellings models use beside ours: XMILE's "RK4", Stella's and Vensim's "Gear" (a
+     * stiff method: ours is CVODE's BDF) and "RK4 Auto" (adaptive: ours is RK45) */
+    static const struct {
+        const char *name; /* in any case, spaces and hyphens alike */
+        sd_method method;
+    } other[] = {{"rk4auto", SD_RK45}, {"rk4-auto", SD_RK45}, {"gear", SD_CVODE},
+                 {"rk2-auto", SD_RK45}, {"rk2auto", SD_RK45}};
+    char want[32];
+    size_t n = 0;
+    for (const char *p = name; *p && n + 1 < sizeof want; p++)
+        want[n++] = *p == ' ' || *p == '_' ? '-' : (char)tolower((unsigned char)*p);
+    want[n] = '\0';
     for (int i = 0; i <= SD_CVODE_ADAMS; i++)
-        if (strcmp(name, md_method_names[i]) == 0)
+        if (strcmp(want, md_method_names[i]) == 0)
             return i;
+    for (size_t k = 0; k < sizeof other / sizeof other[0]; k++)
+        if (strcmp(want, other[k].name) == 0)
+            return (int)other[k].method;
     return -1;
 }
 

@@ -634,5 +634,17 @@ char *sd_canonical_name(const char *name, char *out, size_t size)
     }
     if (len + 1 < size)
         strcpy(out + len, "]");
+    /* Text after the ']' stays in the key, so that no real name matches it: "x[a]b" is a
+     * slip to report, never x[a]. */
+    const char *rest = *p ? p + strcspn(p, "]") : p;
+    rest += *rest == ']';
+    while (*rest == ' ' || *rest == '\t')
+        rest++;
+    if (*rest) {
+        char tail[512];
+        ps_canonical_buf(rest, tail, sizeof tail);
+        len = strlen(out);
+        snprintf(out + len, len < size ? size - len : 0, "%s", *tail ? tail : rest);
+    }
     return out;
 }

@@ -145,7 +145,8 @@ int sd_sim_set(sd_sim *s, const char *name, double value, sd_diags *d)
     int first = sd_model_find_columns(m, name, &count);
     if (first < 0) {
         /* a constant that is not an output column (a hidden one cannot be named) */
-        dg_error(d, m->path, 0, 0, NULL, "--set: no variable '%s' in the model", name);
+        char why[1200];
+        dg_error(d, m->path, 0, 0, NULL, "--set: %s", sd_model_unknown(m, name, why, sizeof why));
         return SD_EMODEL;
     }
     const md_var *v = &m->vars[m->outputs[first]];

@@ -35,13 +35,25 @@ typedef enum {
 } sd_method;
 
 /* Method names as the command line and `simple info` write them ("euler", "rk2", "rk2-heun",
- * "rk4", "rk45", "cvode", "cvode-adams"); sd_method_parse returns -1 for an unknown name. */
+ * "rk4", "rk45", "cvode", "cvode-adams"). sd_method_parse reads those in any case (spaces or
+ * underscores for hyphens) and the other spellings a model's method may have ("Gear" for
+ * cvode, "RK4 Auto" for rk45), as the model reader does; -1 for an unknown name. */
 const char *sd_method_name(sd_method method);
 int sd_method_parse(const char *name);
 
 /* The canonical form of a variable or column name, by which two spellings are the same name:
  * case, runs of spaces and underscores, quotes and "[e1, e2]" spacing do not count. */
 char *sd_canonical_name(const char *name, char *out, size_t size);
+
+/* "Did you mean" (suggest.c): the candidate nearest to a name that was not found, when it is
+ * near enough to be a typing slip (one edit in a name of up to 4 letters, two up to 8, else
+ * three, and always fewer than the name has letters; a swap of neighbouring letters is one
+ * edit), names compared in their canonical form; NULL when none is. The first of equally near
+ * candidates wins. */
+const char *sd_suggest(const char *name, const char *const *candidates, int n);
+/* The number of edits between the canonical forms of a and b (insert, delete, change a letter,
+ * swap two neighbours), for programs that rank candidates themselves. */
+int sd_name_distance(const char *a, const char *b);
 
 /* ---- diagnostics ---- */
 sd_diags *sd_diags_new(void);
@@ -54,6 +66,14 @@ void sd_diags_print(const sd_diags *d, FILE *out);
 const char *sd_diags_message(const sd_diags *d, int i);
 /* Records an error that does not come from a model file (usage, data files). */
 void sd_diags_add(sd_diags *d, const char *file, int line, int col, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+/* Records a warning, FILE: warning: MESSAGE: a value that is allowed but outside what is
+ * physically sensible (a damping of 1500 % of critical, say), or an input that may not be what
+ * was meant. Not counted by sd_diags_errors. */
+void sd_diags_warning(sd_diags *d, const char *file, int line, int col, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 5, 6)))
 #endif
@@ -298,6 +318,10 @@ int sd_model_find_var(const sd_model *m, const char *name);
 /* The columns a name stands for: one for a scalar or an element, all of an array's (they are
  * consecutive) for an array's own name. Returns the first and sets *count, or -1 and 0. */
 int sd_model_find_columns(const sd_model *m, const char *name, int *count);
+/* Why name finds no column, for the end of a message, into buf (returned): "unknown variable
+ * 'cabinet wieght'; did you mean 'cabinet weight'?", "'mount position' has no element [m1,q];
+ * did you mean 'mount position[m1,x]'?", or that something follows the subscript's ']'. */
+const char *sd_model_unknown(const sd_model *m, const char *name, char *buf, size_t size);
 /* Kind as text: "stock", "flow", "aux", "gf" (a standalone graphical function). */
 const char *sd_model_var_kind(const sd_model *m, int i);
 const char *sd_model_var_units(const sd_model *m, int i); /* NULL when absent */

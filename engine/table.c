@@ -206,6 +206,16 @@ sd_csv *sd_csv_read_flags(const char *path, unsigned flags, sd_diags *d)
     return t;
 }
 
+/* The text after the ']' that closes name's subscript, blanks skipped: "" when there is none. */
+static const char *tb_after_subscript(const char *name)
+{
+    const char *close = strchr(name, ']');
+    if (!close)
+        return "";
+    close++;
+    return close + strspn(close, " \t");
+}
+
 int sd_csv_column(const sd_csv *t, const char *name, const char *path, sd_diags *d)
 {
     char want[512], have[512];
@@ -213,12 +223,25 @@ int sd_csv_column(const sd_csv *t, const char *name, const char *path, sd_diags 
     for (int c = 0; c < t->ncols; c++)
         if (strcmp(sd_canonical_name(t->names[c], have, sizeof have), want) == 0)
             return c;
+    /* a header may have text after a ']' ("velocity [in/s] filtered"), so this is said only
+     * once no column has the name: "a[x]junk" is a slip, never column a[x] */
+    const char *rest = tb_after_subscript(name);
+    if (*rest) {
+        sd_diags_add(d, path, 1, 0,
+                     "no column '%s': nothing may follow the ']' of a subscript ('%s')", name,
+                     rest);
+        return -1;
+    }
     char list[600];
     size_t n = 0;
     list[0] = '\0';
     for (int c = 0; c < t->ncols && n < sizeof list - 40; c++)
         n += (size_t)snprintf(list + n, sizeof list - n, "%s'%s'", c ? ", " : "", t->names[c]);
-    sd_diags_add(d, path, 1, 0, "no column '%s' (the columns are %s)", name, list);
+    const char *near = sd_suggest(name, (const char *const *)t->names, t->ncols);
+    if (near)
+        sd_diags_add(d, path, 1, 0, "no column '%s'; did you mean '%s'?", name, near);
+    else
+        sd_diags_add(d, path, 1, 0, "no column '%s' (the columns are %s)", name, list);
     return -1;
 }
 

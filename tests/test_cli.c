@@ -394,7 +394,8 @@ static void test_run_vars(void **state)
     snprintf(out, sizeof out, "%s/v.csv", s->out);
     const cr_run *p = s->run;
     RUN(s, "run", TEACUP, "-o", out, "--vars", "Teacup Temperature,Tea Temperature");
-    cr_expect(p, 2, "simple: error: run: --vars: no variable 'Tea Temperature' in the model\n");
+    cr_expect(p, 2, "simple: error: run: --vars: unknown variable 'Tea Temperature'; did you mean "
+                    "'Teacup Temperature'?\n");
     assert_out_holds(s, "");
 }
 
@@ -613,8 +614,8 @@ static void test_run_quoted_names(void **state)
     /* Unquoted, the comma splits the name. */
     RUN(s, "run", "tests/data/cli/quoted_names.xmile", "-o", out, "--vars",
         "Cost, per unit");
-    cr_expect(p, 2, "simple: error: run: --vars: no variable 'Cost' in the model\n"
-                    "simple: error: run: --vars: no variable 'per unit' in the model\n");
+    cr_expect(p, 2, "simple: error: run: --vars: unknown variable 'Cost'\n"
+                    "simple: error: run: --vars: unknown variable 'per unit'\n");
     assert_out_holds(s, "");
 }
 

@@ -469,7 +469,7 @@ static void test_set_constant(void **state)
     assert_int_equal(sd_sim_set(s, "s", 1, d), SD_EMODEL);
     assert_int_equal(sd_sim_set(s, "f", 1, d), SD_EMODEL);
     assert_int_equal(sd_sim_set(s, "nosuch", 1, d), SD_EMODEL);
-    assert_true(diags_have(d, "no variable 'nosuch'"));
+    assert_true(diags_have(d, "unknown variable 'nosuch'"));
     assert_int_equal(sd_diags_errors(d), 4);
     /* the failed calls changed nothing */
     tr_run(s, &r);

@@ -847,11 +847,12 @@ static void test_cli_errors(void **state)
     cr_run *c = *state;
     write_half_sine(c, "hs.csv");
     CLI(c, "hs.csv", "--column", "accl");
-    cr_expect(c, 2, "hs.csv:1: error: no column 'accl' (the columns are 'time', 'accel', "
+    cr_expect(c, 2, "hs.csv:1: error: no column 'accl'; did you mean 'accel'?\n");
+    CLI(c, "hs.csv", "--column", "force");
+    cr_expect(c, 2, "hs.csv:1: error: no column 'force' (the columns are 'time', 'accel', "
                     "'other')\n");
     CLI(c, "hs.csv", "--column", "accel", "--time", "tme");
-    cr_expect(c, 2, "hs.csv:1: error: no column 'tme' (the columns are 'time', 'accel', "
-                    "'other')\n");
+    cr_expect(c, 2, "hs.csv:1: error: no column 'tme'; did you mean 'time'?\n");
     write_file(c, "nan.csv", "time,a\n0,1\n0.001,2\n# a comment\n\n0.002,NaN\n0.003,0\n");
     CLI(c, "nan.csv", "--column", "a");
     cr_expect(c, 2, "nan.csv:6:7: error: column 'a': 'NaN' is not a finite number\n");

@@ -187,7 +187,9 @@ int cli_pick_columns(const sd_model *m, const char *vars, const char *who, int *
         int count;
         int i = sd_model_find_columns(m, tok, &count); /* an array's name: all its elements */
         if (i < 0) {
-            sd_diags_add(d, NULL, 0, 0, "%s: --vars: no variable '%s' in the model", who, tok);
+            char why[1200];
+            sd_diags_add(d, NULL, 0, 0, "%s: --vars: %s", who,
+                         sd_model_unknown(m, tok, why, sizeof why));
             rc = -1;
             continue;
         }

@@ -37,7 +37,8 @@ static void usage(FILE *out)
     fprintf(out, "usage: simple COMMAND [options]\n\ncommands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(out, "  %-17s %s\n", commands[i].name, commands[i].summary);
-    fprintf(out, "\n`simple COMMAND --help` describes each command.\n");
+    fprintf(out, "\n`simple COMMAND --help` describes each command; `simple --version` says which\n"
+                 "simple this is.\n");
 }
 
 int main(int argc, char **argv)
@@ -50,10 +51,23 @@ int main(int argc, char **argv)
         usage(stdout);
         return CLI_OK;
     }
-    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("simple %s\n", SIMPLE_VERSION);
+        return CLI_OK;
+    }
+    enum { NCOMMANDS = sizeof commands / sizeof commands[0] };
+    const char *names[NCOMMANDS];
+    for (size_t i = 0; i < NCOMMANDS; i++) {
         if (strcmp(argv[1], commands[i].name) == 0)
             return commands[i].run(argc - 1, argv + 1);
-    fprintf(stderr, "simple: error: unknown command '%s'\n", argv[1]);
+        names[i] = commands[i].name;
+    }
+    const char *near = sd_suggest(argv[1], names, NCOMMANDS);
+    if (near)
+        fprintf(stderr, "simple: error: unknown command '%s'; did you mean '%s'?\n", argv[1],
+                near);
+    else
+        fprintf(stderr, "simple: error: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return CLI_BAD_INPUT;
 }

@@ -12,6 +12,7 @@
 #include "cli.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* ---- readers of a value ---- */
@@ -189,29 +190,54 @@ static int op_operand(const cli_cmd *c, void *args, const char *arg, const char 
     return 0;
 }
 
+/* The option of c (in mode) nearest to arg, for "did you mean", or NULL. */
+static const char *op_near(const cli_cmd *c, const char *arg, unsigned mode)
+{
+    const char *names[256];
+    int n = 0;
+    for (int k = 0; k < c->nopts && n < 256; k++)
+        if (c->opts[k].name && (!c->opts[k].only || (c->opts[k].only & mode)))
+            names[n++] = c->opts[k].name;
+    return sd_suggest(arg, names, n);
+}
+
+/* 1 when option o may be given more than once: its values add up (cli_list), or it is a flag,
+ * which says the same thing each time. */
+static int op_repeatable(const cli_opt *o) { return o->read == cli_list || o->read == cli_flag; }
+
 int cli_parse(const cli_cmd *c, int argc, char **argv, int first, unsigned mode,
               const char *who, void *args, sd_diags *d)
 {
     int bad = 0;
     who = who ? who : c->name;
     const char *help = op_help_of(c)->name;
+    /* where each option was last given (an argv index, 0: not yet), by its name: a second
+     * value of a single-valued option would silently win over the first */
+    int *given = calloc((size_t)c->nopts + 1, sizeof *given);
+    if (!given)
+        return -1;
+    int rc = -1;
     for (int i = first; i < argc; i++) {
         const char *arg = argv[i];
         if (arg[0] != '-' || strcmp(arg, "-") == 0) {
             if (op_operand(c, args, arg, who, d) != 0)
-                return -1;
+                goto out;
             continue;
         }
         int known;
         unsigned owners;
         const cli_opt *o = op_find(c, arg, mode, &known, &owners);
         if (!known) {
+            const char *near = op_near(c, arg, mode);
+            char hint[128] = "";
+            if (near)
+                snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
             if (c->plain_unknown)
-                sd_diags_add(d, NULL, 0, 0, "%s: unknown option '%s'", who, arg);
+                sd_diags_add(d, NULL, 0, 0, "%s: unknown option '%s'%s", who, arg, hint);
             else
-                sd_diags_add(d, NULL, 0, 0, "%s: unknown option '%s' (see simple %s --help)",
-                             who, arg, help);
-            return -1;
+                sd_diags_add(d, NULL, 0, 0, "%s: unknown option '%s'%s (see simple %s --help)",
+                             who, arg, hint, help);
+            goto out;
         }
         if (!o) { /* an option of another mode (input's kinds): said, and its value skipped */
             if (c->not_here)
@@ -224,17 +250,35 @@ int cli_parse(const cli_cmd *c, int argc, char **argv, int first, unsigned mode,
         if (o->read != cli_flag) {
             if (i + 1 >= argc) {
                 sd_diags_add(d, NULL, 0, 0, "%s: option %s needs a value", who, arg);
-                return -1;
+                goto out;
             }
             val = argv[++i];
         }
+        int row = (int)(o - c->opts);
+        for (int k = 0; k < c->nopts; k++) /* the first row of that name stands for all */
+            if (c->opts[k].name && strcmp(c->opts[k].name, o->name) == 0) {
+                row = k;
+                break;
+            }
+        if (!op_repeatable(o) && given[row]) {
+            sd_diags_add(d, NULL, 0, 0, "%s: %s given twice ('%s', then '%s'); it takes one value",
+                         who, arg, argv[given[row]], val);
+            if (!c->keep_going)
+                goto out;
+            bad++;
+            continue;
+        }
+        given[row] = i;
         if (o->read(o, val, (char *)args + o->dest, who, d) != 0) {
             if (!c->keep_going)
-                return -1;
+                goto out;
             bad++;
         }
     }
-    return bad;
+    rc = bad;
+out:
+    free(given);
+    return rc;
 }
 
 /* ---- the help printer ---- */
