@@ -23,6 +23,8 @@ struct sd_runner {
     const sd_model *m;       /* the model (the caller's) */
     int jobs;                /* workers */
     sd_sim **sims;           /* jobs: each worker's simulation */
+    int (*prepare)(void *user, sd_sim *s, sd_diags *d); /* after each reset; NULL: none */
+    void *prepare_user;
     /* the map in progress */
     pthread_mutex_t lock;    /* guards next, done, stop and the progress call */
     const long *todo;        /* the tasks of this rank, in order */
@@ -65,6 +67,8 @@ int sd_runner_new(const sd_model *m, const sd_runner_options *o, sd_runner **out
     if (!r)
         return SD_ENOMEM;
     r->m = m;
+    r->prepare = o->prepare;
+    r->prepare_user = o->prepare_user;
     r->jobs = o->jobs > 0 ? o->jobs : rn_default_jobs();
     r->sims = calloc((size_t)r->jobs, sizeof *r->sims);
     if (!r->sims || pthread_mutex_init(&r->lock, NULL) != 0) {
@@ -83,6 +87,8 @@ int sd_runner_new(const sd_model *m, const sd_runner_options *o, sd_runner **out
         for (int k = 0; k < o->nvary && rc == SD_OK; k++)
             rc = sd_sim_vary(r->sims[i], o->vary[k], i == 0 ? d : NULL);
     }
+    if (rc == SD_OK && r->prepare) /* a bad --set is said once, before any run */
+        rc = sd_runner_reset(r, r->sims[0], d);
     if (rc != SD_OK) {
         sd_runner_free(r);
         return rc;
@@ -122,6 +128,12 @@ int sd_study_columns(const sd_model *m, const int *cols, int ncols, int **out)
     return n ? n : total;
 }
 
+int sd_runner_reset(const sd_runner *r, sd_sim *s, sd_diags *d)
+{
+    sd_sim_reset(s);
+    return r->prepare ? r->prepare(r->prepare_user, s, d) : SD_OK;
+}
+
 sd_sim *sd_runner_sim(sd_runner *r, int i) { return i >= 0 && i < r->jobs ? r->sims[i] : NULL; }
 
 /* The first error of d (else its first message), malloc'd; NULL when d is empty. */
@@ -154,8 +166,9 @@ static void *rn_work(void *arg)
         char *rec = r->records + (size_t)k * r->size;
         memset(rec, 0, r->size);
         sd_diags *d = sd_diags_new();
-        sd_sim_reset(s);
-        int rc = d ? r->fn(r->user, s, k, rec, d) : SD_ENOMEM;
+        int rc = !d ? SD_ENOMEM : sd_runner_reset(r, s, d);
+        if (rc == SD_OK)
+            rc = r->fn(r->user, s, k, rec, d);
         r->status[k] = rc;
         r->messages[k] = rc == SD_OK ? NULL : d ? rn_message(d) : strdup("out of memory");
         sd_diags_free(d);

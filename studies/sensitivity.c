@@ -249,8 +249,9 @@ int sd_sensitivity(const sd_sample *sample, sd_runner *runner, const sd_sens_opt
     }
     /* the base run */
     se_times t = {0};
-    sd_sim_reset(base);
-    int rc = sd_sim_run(base, se_time, &t, d);
+    int rc = sd_runner_reset(runner, base, d);
+    if (rc == SD_OK)
+        rc = sd_sim_run(base, se_time, &t, d);
     if (t.failed)
         rc = SD_ENOMEM;
     if (rc != SD_OK) {

@@ -220,6 +220,12 @@ typedef struct {
     sd_sim_options sim;       /* every simulation's options */
     const char *const *vary;  /* names every simulation declares with sd_sim_vary */
     int nvary;
+    /* Called on a simulation after each reset to the model's values, before its task or a
+     * study's base run: the settings every run shares (the command line's --set and the
+     * parts' constants). NULL: none. From worker threads: it may change only s. SD_OK, or
+     * the reason in d; sd_runner_new calls it once first, so that a bad name is said there. */
+    int (*prepare)(void *user, sd_sim *s, sd_diags *d);
+    void *prepare_user;
 } sd_runner_options;
 
 /* A task: run k on simulation s (reset to the model's values), keeping what it needs in
@@ -237,6 +243,8 @@ void sd_runner_free(sd_runner *r);
 int sd_runner_jobs(const sd_runner *r);
 /* Worker i's simulation, for a run made outside the tasks (a study's base run). */
 sd_sim *sd_runner_sim(sd_runner *r, int i);
+/* s (one of r's) back to the model's values, then the options' prepare: SD_OK or its status. */
+int sd_runner_reset(const sd_runner *r, sd_sim *s, sd_diags *d);
 /* Runs tasks 0 .. n-1. records holds n records of size bytes; status[k] gets task k's return
  * and messages[k] its first diagnostic when it failed (malloc'd; NULL otherwise). When it
  * returns SD_OK, every entry is filled on rank 0 (the others hold their own). Returns SD_OK,

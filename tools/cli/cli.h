@@ -232,6 +232,68 @@ int cli_study_status(int rc, const char *model, sd_diags *d);
 /* dir/name (malloc'd). */
 char *cli_join(const char *dir, const char *name);
 
+/* ---- the model options (modelopt.c): one table for every subcommand that takes a MODEL ---- */
+
+/* What they hold, a field of the subcommand's arguments. */
+typedef struct {
+    cli_strings sets;       /* --set NAME=VALUE, in order */
+    cli_strings gfs;        /* --gf NAME=CSV, in order */
+    cli_strings data;       /* --data FILE, in order */
+    cli_strings mounts;     /* --mount TYPE=PART, in order */
+    const char *mount_path; /* --mount-path */
+} cli_model_args;
+
+/* The rows, for a table of arguments of type T whose cli_model_args field is F. */
+#ifdef SIMPLE_SHOCK
+#define CLI_MODEL_MOUNT_OPTS(T, F)                                                           \
+    {"--mount", "TYPE=PART",                                                                 \
+     "put mount library part PART into the SIMPLE template's mount\n"                        \
+     "type TYPE (repeatable): its curves into LD curve[TYPE, axis], its\n"                   \
+     "percent Cr, stiffness deflection and strokes; --gf and --set given\n"                  \
+     "as well win over it (simple mounts --help)",                                           \
+     cli_list, offsetof(T, F.mounts)},                                                       \
+        {"--mount-path", "DIRS",                                                             \
+         "folders or .mnt files searched for parts first (colon-separated),\n"               \
+         "before $SIMPLE_MOUNT_PATH and the shipped mountlib/",                              \
+         cli_text, offsetof(T, F.mount_path)},
+#define CLI_MODEL_MOUNT_USAGE(indent) "\n" indent "[--mount TYPE=PART]... [--mount-path DIRS]"
+#else
+#define CLI_MODEL_MOUNT_OPTS(T, F)
+#define CLI_MODEL_MOUNT_USAGE(indent) ""
+#endif
+#define CLI_MODEL_OPTS(T, F)                                                                 \
+    {"--set", "NAME=V", "override a constant (repeatable)", cli_list, offsetof(T, F.sets)},  \
+        {"--gf", "NAME=CSV",                                                                 \
+         "replace graphical function NAME's points with the x,y columns of CSV\n"            \
+         "(repeatable)",                                                                     \
+         cli_list, offsetof(T, F.gfs)},                                                      \
+        {"--data", "FILE",                                                                   \
+         "a run or table (.tab, .csv) whose columns give a Vensim model's data\n"            \
+         "variables without equations their values (repeatable)",                            \
+         cli_list, offsetof(T, F.data)},                                                     \
+        CLI_MODEL_MOUNT_OPTS(T, F)
+/* The synopsis's words for them, on two lines, the second indented by indent (a string). */
+#define CLI_MODEL_USAGE(indent)                                                              \
+    "[--set NAME=VALUE]... [--gf NAME=CSV]... [--data FILE]..." CLI_MODEL_MOUNT_USAGE(indent)
+
+/* Loads the model at path with its --data files, the --mount parts' curves and the --gf points
+ * put in (*mounts: the parts, for cli_model_settle; cli_mounts_free). CLI_OK, or the exit
+ * status with the reasons in d; who names the subcommand in messages. */
+int cli_model_load(const cli_model_args *a, const char *path, const char *who, sd_model **m,
+                   cli_mounts **mounts, sd_diags *d);
+/* Gives s the parts' constants, then the --set values. CLI_OK or CLI_BAD_INPUT. */
+int cli_model_settle(const cli_model_args *a, const cli_mounts *mounts, sd_sim *s,
+                     const char *who, sd_diags *d);
+void cli_model_args_free(cli_model_args *a); /* the lists, not a itself */
+/* The same for a study's runs, as sd_runner_options.prepare: user a cli_model_use. SD_OK or
+ * SD_EMODEL. Reads only *user, so that worker threads may share it. */
+typedef struct {
+    const cli_model_args *args; /* the options */
+    const cli_mounts *mounts;   /* their parts, from cli_model_load */
+    const char *who;            /* the subcommand, for messages */
+} cli_model_use;
+int cli_model_prepare(void *user, sd_sim *s, sd_diags *d);
+
 /* --plot DIR (plotopt.c, built with the presentation library): the default plots of the
  * results file at results drawn into the folder dir, as simple plot would read the file, each
  * named on stdout. The exit status. */

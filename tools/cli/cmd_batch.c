@@ -20,7 +20,7 @@ typedef struct {
     int jobs;               /* --jobs; 0: every core */
     const char *vars;       /* --vars */
     const char *out;        /* -o */
-    const char *mount_path; /* --mount-path */
+    cli_model_args mo;      /* --set, --gf, --data, --mount, --mount-path, as simple run */
     sd_sim_options opt;     /* --stop, --dt, --saveper, --native */
 } batch_args;
 
@@ -33,10 +33,7 @@ static const cli_opt batch_opts[] = {
                         "marked access=\"output\", or all)",
      cli_text, BATCH_OPT(vars)},
     {"-o", "DIR", "the folder (default: MODEL's name with _batch)", cli_file, BATCH_OPT(out)},
-#ifdef SIMPLE_SHOCK
-    {"--mount-path", "DIRS", "folders or .mnt files searched for parts first (simple run --help)",
-     cli_text, BATCH_OPT(mount_path)},
-#endif
+    CLI_MODEL_OPTS(batch_args, mo)
     {"--stop", "T", "override the model's sim_specs", cli_real, BATCH_OPT(opt.stop),
      .refusal = "needs a number", .label = "--stop, --dt, --saveper"},
     {"--dt", "DT", NULL, cli_real, BATCH_OPT(opt.dt), .refusal = "needs a number"},
@@ -46,12 +43,10 @@ static const cli_opt batch_opts[] = {
 };
 
 #ifdef SIMPLE_SHOCK
-#define BATCH_MOUNT_USAGE " [--mount-path DIRS]"
 #define BATCH_MOUNT_COLUMN                                                                      \
     "  mount:TYPE    a mount library part put into the SIMPLE template's mount type TYPE, as\n" \
     "                --mount TYPE=PART: its curves, damping, stiffness deflections, strokes\n"
 #else
-#define BATCH_MOUNT_USAGE ""
 #define BATCH_MOUNT_COLUMN ""
 #endif
 
@@ -59,8 +54,8 @@ static const cli_cmd batch_cmd = {
     .name = "batch",
     .synopsis =
         "usage: simple batch MODEL --cases FILE.csv [--jobs N] [--vars NAMES] [-o DIR]\n"
-        "                  [--stop T] [--dt DT] [--saveper T]" BATCH_MOUNT_USAGE "\n"
-        "                  [--native auto|on|off]\n"
+        "                  [--stop T] [--dt DT] [--saveper T] [--native auto|on|off]\n"
+        "                  " CLI_MODEL_USAGE("                  ") "\n"
         "\n"
         "Runs every case of FILE.csv: a header row 'case' then one column per override, then a\n"
         "row per case, its name then the overrides (an empty cell keeps the model's value):\n"
@@ -235,6 +230,8 @@ int cmd_batch(int argc, char **argv)
     bc_expand ex = {0};
     int *cols = NULL, ncols = 0;
     char *dir = NULL;
+    cli_mounts *mounts = NULL;
+    cli_model_use use = {&a.mo, NULL, "batch"};
     if (cli_parse(&batch_cmd, argc, argv, 1, 0, NULL, &a, d) != 0)
         goto done;
     if (!a.model) {
@@ -245,10 +242,12 @@ int cmd_batch(int argc, char **argv)
         sd_diags_add(d, NULL, 0, 0, "batch: --cases FILE.csv is needed");
         goto done;
     }
-    if (!(m = cli_load(a.model, d)))
+    if ((status = cli_model_load(&a.mo, a.model, "batch", &m, &mounts, d)) != CLI_OK)
         goto done;
+    status = CLI_BAD_INPUT;
+    use.mounts = mounts;
     ex.m = m;
-    ex.mount_path = a.mount_path;
+    ex.mount_path = a.mo.mount_path;
     int rc = sd_cases_read(a.cases, m, bc_expand_cell, &ex, &c, d);
     if (rc != SD_OK) {
         status = cli_status(rc);
@@ -260,7 +259,8 @@ int cmd_batch(int argc, char **argv)
         goto done;
     int nvary;
     const char *const *vary = sd_cases_vary(c, &nvary);
-    sd_runner_options ro = {.jobs = a.jobs, .sim = a.opt, .vary = vary, .nvary = nvary};
+    sd_runner_options ro = {.jobs = a.jobs, .sim = a.opt, .vary = vary, .nvary = nvary,
+                            .prepare = cli_model_prepare, .prepare_user = &use};
     ro.sim.expected_runs = sd_cases_count(c);
     if ((rc = sd_runner_new(m, &ro, &runner, d)) != SD_OK) {
         status = cli_status(rc);
@@ -298,6 +298,8 @@ done:
     sd_runner_free(runner);
     sd_cases_free(c);
     cli_mounts_free(ex.lib);
+    cli_mounts_free(mounts);
+    cli_model_args_free(&a.mo);
     sd_model_free(m);
     free(cols);
     free(dir);

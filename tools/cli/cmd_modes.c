@@ -17,12 +17,12 @@
 typedef struct {
     const char *model;    /* MODEL */
     const char *out;      /* -o */
-    cli_strings sets;     /* --set NAME=VALUE, in order */
+    cli_model_args mo;    /* --set, --gf, --data, --mount, --mount-path, as simple run */
     sd_modes_options opt; /* --eps, --zero-tol */
 } modes_args;
 
 static const cli_opt modes_opts[] = {
-    {"--set", "NAME=V", "override a constant (repeatable)", cli_list, offsetof(modes_args, sets)},
+    CLI_MODEL_OPTS(modes_args, mo)
     {"--eps", "E", "relative step: stock y is moved by E * max(|y|, 1) (default 1e-6)",
      cli_between, offsetof(modes_args, opt.eps), 0, 1, "needs a relative step between 0 and 1"},
     {"--zero-tol", "Z", "a mode with |lambda| <= Z * the largest |lambda| is a zero mode\n"
@@ -38,7 +38,8 @@ static const cli_opt modes_opts[] = {
 static const cli_cmd modes_cmd = {
     .name = "modes",
     .synopsis =
-        "usage: simple modes MODEL [--set NAME=VALUE]... [--eps E] [--zero-tol Z] [-o OUT]\n"
+        "usage: simple modes MODEL [--eps E] [--zero-tol Z] [-o OUT]\n"
+        "                    " CLI_MODEL_USAGE("                    ") "\n"
         "\n"
         "Linearises MODEL at its initial state (the values a run starts from, after the model's\n"
         "static-equilibrium solve if it has one): the Jacobian J[i][j] = d(dy_i/dt)/d(y_j) of the\n"
@@ -231,16 +232,17 @@ int cmd_modes(int argc, char **argv)
     sd_model *m = NULL;
     sd_sim *s = NULL;
     sd_modes *r = NULL;
+    cli_mounts *mounts = NULL;
     int status = CLI_BAD_INPUT;
     if (mc_parse(argc, argv, &a, d) != 0)
         goto done;
-    m = cli_load(a.model, d);
-    if (!m)
+    if ((status = cli_model_load(&a.mo, a.model, "modes", &m, &mounts, d)) != CLI_OK)
         goto done;
+    status = CLI_BAD_INPUT;
     sd_sim_options so;
     sd_sim_options_default(&so);
     s = sd_sim_new(m, &so, d);
-    if (!s || cli_apply_sets(s, &a.sets, "modes", d) != 0)
+    if (!s || cli_model_settle(&a.mo, mounts, s, "modes", d) != CLI_OK)
         goto done;
     int rc = sd_modes_compute(s, &a.opt, d, &r);
     if (rc == SD_ENOMEM)
@@ -268,6 +270,7 @@ done:
     sd_sim_free(s);
     sd_model_free(m);
     sd_diags_free(d);
-    free(a.sets.v);
+    cli_model_args_free(&a.mo);
+    cli_mounts_free(mounts);
     return status;
 }

@@ -12,11 +12,7 @@ typedef struct {
     const char *model;      /* MODEL */
     const char *out;        /* -o */
     const char *vars;       /* --vars */
-    cli_strings sets;       /* --set NAME=VALUE, in order */
-    cli_strings gfs;        /* --gf NAME=CSV, in order */
-    cli_strings data;       /* --data FILE, in order */
-    cli_strings mounts;     /* --mount TYPE=PART, in order */
-    const char *mount_path; /* --mount-path */
+    cli_model_args mo;      /* --set, --gf, --data, --mount, --mount-path */
     const char *plot;       /* --plot DIR */
     sd_sim_options opt;     /* --start ... --native */
 } run_args;
@@ -60,13 +56,7 @@ static const cli_opt run_opts[] = {
      cli_file, offsetof(run_args, out)},
     {"--vars", "NAMES", "comma-separated variables to write, in that order (default: all)",
      cli_text, offsetof(run_args, vars)},
-    {"--set", "NAME=V", "override a constant (repeatable)", cli_list,
-     offsetof(run_args, sets)},
-    {"--gf", "NAME=CSV", "replace graphical function NAME's points with the x,y columns of CSV",
-     cli_list, offsetof(run_args, gfs)},
-    {"--data", "FILE", "a run or table (.tab, .csv) whose columns give a Vensim model's data\n"
-                       "variables without equations their values (repeatable)",
-     cli_list, offsetof(run_args, data)},
+    CLI_MODEL_OPTS(run_args, mo)
     {"--start", "T", "override the model's sim_specs", cli_real, RUN_OPT(start),
      .refusal = "needs a number", .label = "--start, --stop, --dt, --saveper", .col = 37},
     {"--stop", "T", NULL, cli_real, RUN_OPT(stop), .refusal = "needs a number"},
@@ -81,16 +71,6 @@ static const cli_opt run_opts[] = {
      RUN_OPT(rtol), .refusal = "needs a number", .label = "--rtol, --atol"},
     {"--atol", "A", NULL, cli_real, RUN_OPT(atol), .refusal = "needs a number"},
     {"--seed", "N", "seed of the random stream", run_seed, RUN_OPT(seed)},
-#ifdef SIMPLE_SHOCK
-    {"--mount", "TYPE=PART", "put mount library part PART into the SIMPLE template's mount\n"
-                             "type TYPE (repeatable): its curves into LD curve[TYPE, axis], its\n"
-                             "percent Cr, stiffness deflection and strokes; --gf and --set given\n"
-                             "as well win over it (simple mounts --help)",
-     cli_list, offsetof(run_args, mounts)},
-    {"--mount-path", "DIRS", "folders or .mnt files searched for parts first (colon-separated),\n"
-                             "before $SIMPLE_MOUNT_PATH and the shipped mountlib/",
-     cli_text, offsetof(run_args, mount_path)},
-#endif
     {"--native", "M", "compile the run to native code with the system's C compiler: auto\n"
                       "(default: use code already compiled for these constants, or\n"
                       "compile when that costs less than interpreting the run;\n"
@@ -107,11 +87,6 @@ static const cli_opt run_opts[] = {
 #endif
 };
 
-#ifdef SIMPLE_SHOCK
-#define RUN_MOUNT_USAGE " [--mount TYPE=PART]... [--mount-path DIRS]"
-#else
-#define RUN_MOUNT_USAGE ""
-#endif
 #ifdef SIMPLE_REPORT
 #define RUN_PLOT_USAGE " [--plot DIR]"
 #else
@@ -125,7 +100,7 @@ static const cli_cmd run_cmd = {
         "                  [--data FILE]... [--start T] [--stop T] [--dt DT] [--saveper T]\n"
         "                  [--method euler|rk2|rk2-heun|rk4|rk45|cvode|cvode-adams]\n"
         "                  [--rtol R] [--atol A]\n"
-        "                  [--seed N]" RUN_MOUNT_USAGE "\n"
+        "                  [--seed N]" CLI_MODEL_MOUNT_USAGE("                  ") "\n"
         "                  [--native auto|on|off]" RUN_PLOT_USAGE "\n"
         "\n"
         "Simulates MODEL (.xmile, .stmx, .itmx, or Vensim's .mdl) and writes one row per save\n"
@@ -162,32 +137,13 @@ static int write_row(void *user, double time, const double *values, int n)
 static int run_prepare(const run_args *a, sd_model **m, sd_sim **s, cli_mounts **mounts,
                        sd_diags *d)
 {
-    if (!(*m = cli_load_data(a->model, &a->data, d)))
-        return CLI_BAD_INPUT;
-    if (a->mounts.n > 0) {
-        int rc = cli_mounts_load(&a->mounts, a->mount_path, *m, mounts, d);
-        if (rc != SD_OK)
-            return rc == SD_ENOMEM ? CLI_RUN_FAILED : CLI_BAD_INPUT;
-    }
-    for (int i = 0; i < a->gfs.n; i++) {
-        char name[512];
-        const char *file;
-        double *x = NULL, *y = NULL;
-        int n = 0;
-        if (cli_assignment(a->gfs.v[i], "run", "--gf", name, sizeof name, &file, d) != 0 ||
-            sd_points_read(file, &x, &y, &n, d) != 0)
-            return CLI_BAD_INPUT;
-        int rc = sd_model_replace_gf(*m, name, x, y, n, d);
-        free(x);
-        free(y);
-        if (rc != SD_OK)
-            return CLI_BAD_INPUT;
-    }
+    int rc = cli_model_load(&a->mo, a->model, "run", m, mounts, d);
+    if (rc != CLI_OK)
+        return rc;
     *s = sd_sim_new(*m, &a->opt, d);
-    if (!*s || cli_mounts_set(*mounts, *s, d) != SD_OK ||
-        cli_apply_sets(*s, &a->sets, "run", d) != 0)
+    if (!*s)
         return CLI_BAD_INPUT;
-    return CLI_OK;
+    return cli_model_settle(&a->mo, *mounts, *s, "run", d);
 }
 
 /* The sidecar: the model, the settings as the run uses them, and every variable's name and
@@ -226,12 +182,12 @@ static sd_sidecar *run_sidecar(const sd_model *m, const run_args *a, const int *
         snprintf(num, sizeof num, "%lu", a->opt.seed);
         rc = sd_sidecar_add_note(meta, "seed", num);
     }
-    for (int i = 0; i < a->mounts.n && rc == SD_OK; i++)
-        rc = sd_sidecar_add_note(meta, "mount", a->mounts.v[i]);
-    for (int i = 0; i < a->gfs.n && rc == SD_OK; i++)
-        rc = sd_sidecar_add_note(meta, "gf", a->gfs.v[i]);
-    for (int i = 0; i < a->sets.n && rc == SD_OK; i++)
-        rc = sd_sidecar_add_note(meta, "set", a->sets.v[i]);
+    for (int i = 0; i < a->mo.mounts.n && rc == SD_OK; i++)
+        rc = sd_sidecar_add_note(meta, "mount", a->mo.mounts.v[i]);
+    for (int i = 0; i < a->mo.gfs.n && rc == SD_OK; i++)
+        rc = sd_sidecar_add_note(meta, "gf", a->mo.gfs.v[i]);
+    for (int i = 0; i < a->mo.sets.n && rc == SD_OK; i++)
+        rc = sd_sidecar_add_note(meta, "set", a->mo.sets.v[i]);
     if (rc == SD_OK) {
         for (int i = 0; i < nvars; i++) {
             names[i] = sd_model_var_name(m, i);
@@ -348,10 +304,7 @@ done:
     free(out_default);
     free(meta_path);
     sd_sidecar_free(meta);
-    free(a.sets.v);
-    free(a.gfs.v);
-    free(a.data.v);
-    free(a.mounts.v);
+    cli_model_args_free(&a.mo);
     cli_mounts_free(mounts);
     return status;
 }

@@ -25,6 +25,7 @@ typedef struct {
     int keep;            /* --keep-runs */
     const char *out;     /* -o */
     sd_sim_options opt;  /* --stop, --dt, --saveper, --native */
+    cli_model_args mo;   /* --set, --gf, --data, --mount, --mount-path, as simple run */
 } sens_args;
 
 static int sens_method(const cli_opt *o, const char *val, void *dest, const char *who,
@@ -58,6 +59,7 @@ static const cli_opt sens_opts[] = {
      SENS_OPT(keep)},
     {"-o", "DIR", "the folder (default: MODEL's name with _sensitivity)", cli_file,
      SENS_OPT(out)},
+    CLI_MODEL_OPTS(sens_args, mo)
     {"--stop", "T", "override the model's sim_specs", cli_real, SENS_OPT(opt.stop),
      .refusal = "needs a number", .label = "--stop, --dt, --saveper"},
     {"--dt", "DT", NULL, cli_real, SENS_OPT(opt.dt), .refusal = "needs a number"},
@@ -73,6 +75,7 @@ static const cli_cmd sens_cmd = {
         "usage: simple sensitivity MODEL --control FILE.vsc [--runs N] [--seed S]\n"
         "                  [--method M|U|L|G|F] [--jobs N] [--vars NAMES] [--keep-runs]\n"
         "                  [-o DIR] [--stop T] [--dt DT] [--saveper T] [--native auto|on|off]\n"
+        "                  " CLI_MODEL_USAGE("                  ") "\n"
         "\n"
         "Runs MODEL again and again with the constants a Vensim sensitivity control file\n"
         "varies: an optional first line runs,method,seed,file,warnings (e.g. 200,M,1234,,0),\n"
@@ -361,6 +364,8 @@ int cmd_sensitivity(int argc, char **argv)
     cli_progress *bar = NULL;
     int *cols = NULL, ncols = 0;
     char *dir = NULL;
+    cli_mounts *mounts = NULL;
+    cli_model_use use = {&a.mo, NULL, "sensitivity"};
     if (cli_parse(&sens_cmd, argc, argv, 1, 0, NULL, &a, d) != 0)
         goto done;
     if (!a.model) {
@@ -372,8 +377,10 @@ int cmd_sensitivity(int argc, char **argv)
         sd_diags_add(d, NULL, 0, 0, "sensitivity: --control FILE.vsc is needed");
         goto done;
     }
-    if (!(m = cli_load(a.model, d)))
+    if ((status = cli_model_load(&a.mo, a.model, "sensitivity", &m, &mounts, d)) != CLI_OK)
         goto done;
+    status = CLI_BAD_INPUT;
+    use.mounts = mounts;
     int rc = sn_control(&a, &c, d);
     if (rc == SD_OK)
         rc = sd_sample_new(c, m, &sample, d);
@@ -387,7 +394,8 @@ int cmd_sensitivity(int argc, char **argv)
         goto done;
     sd_runner_options ro = {.jobs = a.jobs, .sim = a.opt,
                             .vary = sd_sample_vary_names(sample),
-                            .nvary = sd_sample_params(sample)};
+                            .nvary = sd_sample_params(sample),
+                            .prepare = cli_model_prepare, .prepare_user = &use};
     ro.sim.expected_runs = (double)sd_sample_runs(sample);
     if ((rc = sd_runner_new(m, &ro, &runner, d)) != SD_OK) {
         status = cli_status(rc);
@@ -429,6 +437,8 @@ done:
     sd_sample_free(sample);
     sd_control_free(c);
     sd_model_free(m);
+    cli_mounts_free(mounts);
+    cli_model_args_free(&a.mo);
     free(cols);
     free(dir);
     sd_mpi_finalize();
