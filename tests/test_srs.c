@@ -708,6 +708,7 @@ static void test_cli_default_name(void **state)
     write_half_sine(c, ".hs");
     CLI(c, ".hs", "--column", "accel", "--fmin", "10", "--fmax", "100");
     cr_expect(c, 0, NULL);
+    assert_null(strstr(c->err, "warning")); /* 100 Hz: 100 samples a cycle */
     assert_non_null(strstr(c->out, "-> .hs-srs.csv\n"));
     write_half_sine(c, "hs.v2.csv");
     CLI(c, "hs.v2.csv", "--column", "accel", "--fmin", "10", "--fmax", "100");
@@ -730,6 +731,10 @@ static void test_cli_half_sine(void **state)
     assert_non_null(strstr(c->err, "hs.csv: note: 4.88 samples per cycle at 2048 Hz: "
                                    "frequencies from 406.375 Hz up were computed on the record "
                                    "interpolated linearly by an integer factor (up to 6)"));
+    /* 2048 Hz is above a tenth of the 10 kHz sampling rate: said, with where it ended */
+    assert_non_null(strstr(c->err, "hs.csv: warning: the spectrum ends at 2048 Hz, above a "
+                                   "tenth of the sampling rate (10000 Hz): fewer than 10 samples "
+                                   "a cycle there"));
     table *t = read_table(c, "hs-srs.csv");
     assert_int_equal(t->ncols, 1 + 2 * 3 * 5);
     assert_int_equal(t->nrows, 67); /* 1 Hz to 2048 Hz: 11 octaves */

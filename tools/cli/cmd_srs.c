@@ -265,6 +265,14 @@ static void srs_notes(const srs_args *a, const sd_srs_record *rec)
 static void srs_band_notes(const srs_args *a, const sd_srs_record *rec, const sd_srs_table *tb)
 {
     double fs = 1 / rec->dt, ftop = tb->freqs[tb->nf - 1];
+    /* fewer than ten samples a cycle: a results file saved every 1 ms caps a meaningful SRS
+     * near 100 Hz, and an --fmax of 2000 Hz on it only draws the interpolation */
+    if (ftop > fs / 10 * (1 + 1e-9))
+        fprintf(stderr, "%s: warning: the spectrum ends at %g Hz, above a tenth of the sampling "
+                        "rate (%g Hz): fewer than 10 samples a cycle there, so its peaks are not "
+                        "the record's; sample the record more often (simple run --saveper) or "
+                        "stop at --fmax %g\n",
+                a->file, ftop, fs, fs / 10);
     if (ftop > fs / 2)
         fprintf(stderr, "%s: note: %g Hz is above half the sampling rate (%g Hz): there the "
                         "spectrum describes the straight lines between samples\n",
