@@ -365,6 +365,30 @@ static void test_cli_sdof(void **state)
     assert_non_null(strstr(r->out, "at 481 frequencies from 0 to 20 Hz\n"));
     assert_non_null(strstr(r->out, "peak 1: "));
     assert_null(strstr(r->out, "peak 2:")); /* one local maximum below 20 Hz */
+
+    /* the input and the output in two files, both columns called accel: the same peak */
+    char want[200];
+    const char *eol = strchr(p, '\n');
+    snprintf(want, sizeof want, "%.*s", (int)(eol - p), p);
+    const char *in = cr_path(r, "in.csv", 2), *outf = cr_path(r, "out.csv", 3);
+    FILE *fi = fopen(in, "w"), *fo = fopen(outf, "w");
+    assert_non_null(fi);
+    assert_non_null(fo);
+    fprintf(fi, "time,accel\n");
+    fprintf(fo, "time,accel\n");
+    for (int i = 0; i < N; i++) {
+        fprintf(fi, "%.17g,%.17g\n", i * 1e-3, y[i]);
+        fprintf(fo, "%.17g,%.17g\n", i * 1e-3, x[i]);
+    }
+    assert_int_equal(fclose(fi), 0);
+    assert_int_equal(fclose(fo), 0);
+    RUN(r, outf, "--input-file", in, "--input", "accel", "--output", "accel");
+    cr_expect(r, 0, NULL);
+    assert_non_null(strstr(r->out, want));
+    assert_null(strstr(r->out, "peak 2:"));
+    RUN(r, outf, "--input-file", in, "--input", "acel", "--output", "accel");
+    snprintf(want, sizeof want, "%s:1: error: no column 'acel'; did you mean 'accel'?\n", in);
+    cr_expect(r, 2, want);
 }
 
 static void test_cli_errors(void **state)

@@ -17,6 +17,7 @@
 typedef struct {
     const char *file;    /* FILE */
     const char *input;   /* --input */
+    const char *in_file; /* --input-file: the input column's own file; NULL: FILE */
     const char *output;  /* --output */
     const char *time;    /* --time */
     const char *out;     /* -o */
@@ -46,6 +47,10 @@ static const cli_opt tr_opts[] = {
     {"--input", "COL", "the columns (any spelling of their names)", cli_text, TR_ARG(input),
      .label = "--input COL, --output COL", .col = 30},
     {"--output", "COL", NULL, cli_text, TR_ARG(output)},
+    {"--input-file", "IN", "take the input column from IN (its own time column, named as\n"
+                           "--time), interpolated linearly at FILE's times: a measured input\n"
+                           "beside a run's results",
+     cli_file, TR_ARG(in_file)},
     {"--time", "COL", "the time column, s (default 'time'); uniform steps, or the record is\n"
                       "resampled linearly at the median step (said so)",
      cli_text, TR_ARG(time)},
@@ -65,7 +70,8 @@ static const cli_cmd tr_cmd = {
     .name = "transmissibility",
     .synopsis =
         "usage: simple transmissibility FILE --input COL --output COL [--time COL] [-o OUT]\n"
-        "                               [--fmax F] [--peaks N] [--window none|hann]\n"
+        "                               [--input-file IN] [--fmax F] [--peaks N]\n"
+        "                               [--window none|hann]\n"
         "\n"
         "Transmissibility |Y(f)| / |X(f)|: the ratio of the discrete Fourier transforms of the\n"
         "output column y and the input column x of FILE (the same quantity in both: acceleration,\n"
@@ -158,6 +164,53 @@ static void tr_print(const tr_args *a, const sd_csv *csv, int ci, int co, const 
                 a->file, hidden, kmax * tr->df, csv->names[ci], TR_FLOOR);
 }
 
+/* A record of FILE's time and output columns with the input column of the other file
+ * (times tin), interpolated linearly at FILE's times (held at its ends): columns time, input,
+ * output, for sd_transmit_record. NULL when out of memory. */
+static sd_csv *tr_join(const sd_csv *out, int ct, int co, const sd_csv *in, int tin, int ci)
+{
+    sd_csv *j = calloc(1, sizeof *j);
+    if (!j)
+        return NULL;
+    int n = out->nrows;
+    j->ncols = 3;
+    j->nrows = n;
+    j->header_line = out->header_line;
+    j->names = calloc(3, sizeof *j->names);
+    j->cols = calloc(3, sizeof *j->cols);
+    j->lines = malloc((size_t)(n ? n : 1) * sizeof *j->lines);
+    int ok = j->names && j->cols && j->lines;
+    for (int c = 0; ok && c < 3; c++) {
+        const sd_csv *from = c == 1 ? in : out;
+        j->names[c] = strdup(from->names[c == 0 ? ct : c == 1 ? ci : co]);
+        j->cols[c] = malloc((size_t)(n ? n : 1) * sizeof(double));
+        ok = j->names[c] && j->cols[c];
+    }
+    if (!ok) {
+        sd_csv_free(j);
+        return NULL;
+    }
+    const double *tx = in->cols[tin], *x = in->cols[ci];
+    int m = in->nrows, k = 0;
+    for (int r = 0; r < n; r++) {
+        double t = out->cols[ct][r];
+        j->cols[0][r] = t;
+        j->cols[2][r] = out->cols[co][r];
+        j->lines[r] = out->lines[r];
+        while (k + 1 < m && tx[k + 1] <= t)
+            k++;
+        if (m == 0)
+            j->cols[1][r] = NAN;
+        else if (t <= tx[0])
+            j->cols[1][r] = x[0];
+        else if (k + 1 >= m)
+            j->cols[1][r] = x[m - 1];
+        else
+            j->cols[1][r] = x[k] + (x[k + 1] - x[k]) * (t - tx[k]) / (tx[k + 1] - tx[k]);
+    }
+    return j;
+}
+
 int cmd_transmissibility(int argc, char **argv)
 {
     int early;
@@ -165,15 +218,39 @@ int cmd_transmissibility(int argc, char **argv)
     if (!d)
         return early;
     tr_args a = {0};
-    sd_csv *csv = NULL;
+    sd_csv *csv = NULL, *in_csv = NULL;
     int *bins = NULL;
     sd_transmit *tr = NULL;
     int status = CLI_BAD_INPUT;
     if (tr_parse(argc, argv, &a, d) != 0 || !(csv = sd_csv_read(a.file, d)))
         goto done;
-    int ci = sd_csv_column(csv, a.input, a.file, d);
-    int co = sd_csv_column(csv, a.output, a.file, d);
-    int ct = sd_csv_column(csv, a.time, a.file, d);
+    if (a.in_file) { /* the input from its own file: joined to FILE's times */
+        if (!(in_csv = sd_csv_read(a.in_file, d)))
+            goto done;
+        int ci = sd_csv_column(in_csv, a.input, a.in_file, d);
+        int ti = sd_csv_column(in_csv, a.time, a.in_file, d);
+        int co = sd_csv_column(csv, a.output, a.file, d);
+        int ct = sd_csv_column(csv, a.time, a.file, d);
+        if (ci < 0 || ti < 0 || co < 0 || ct < 0)
+            goto done;
+        sd_csv *joined = tr_join(csv, ct, co, in_csv, ti, ci);
+        if (!joined) {
+            status = CLI_RUN_FAILED;
+            goto done;
+        }
+        if (csv->nrows > 0 && in_csv->nrows > 0 &&
+            (csv->cols[ct][0] < in_csv->cols[ti][0] ||
+             csv->cols[ct][csv->nrows - 1] > in_csv->cols[ti][in_csv->nrows - 1]))
+            fprintf(stderr, "%s: note: its times run past those of %s: the input is held at its "
+                            "first or last value there\n",
+                    a.file, a.in_file);
+        sd_csv_free(csv);
+        csv = joined;
+    }
+    /* the joined record's columns are time, input, output: their names may be the same */
+    int ci = a.in_file ? 1 : sd_csv_column(csv, a.input, a.file, d);
+    int co = a.in_file ? 2 : sd_csv_column(csv, a.output, a.file, d);
+    int ct = a.in_file ? 0 : sd_csv_column(csv, a.time, a.file, d);
     if (ci < 0 || co < 0 || ct < 0)
         goto done;
     sd_transmit_record_info info;
@@ -212,6 +289,7 @@ done:
     sd_diags_free(d);
     sd_transmit_free(tr);
     sd_csv_free(csv);
+    sd_csv_free(in_csv);
     free(bins);
     return status;
 }
