@@ -188,6 +188,52 @@ if(SIMPLE_REPORT)
   target_link_libraries(simple PRIVATE simple_report)
 endif()
 
+# The install (cmake --install build [--prefix DIR]; tools/setup --install): the program, the
+# libraries and their headers (include/simple/), a pkg-config file for the engine and the
+# toolkit, the man page made from the --help texts, and the models, records and mount library
+# in share/simple/, where the program looks for them (mountlib/path.c, tools/cli/common.c).
+include(GNUInstallDirs)
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/simple.1
+  COMMAND ${CMAKE_SOURCE_DIR}/tools/make-man $<TARGET_FILE:simple> ${CMAKE_BINARY_DIR}/simple.1
+  DEPENDS simple ${CMAKE_SOURCE_DIR}/tools/make-man
+  COMMENT "The man page simple.1, from the --help texts" VERBATIM)
+add_custom_target(simple_man ALL DEPENDS ${CMAKE_BINARY_DIR}/simple.1)
+set(SIMPLE_PC_SHOCK "")
+set(SIMPLE_PC_NLOPT "")
+if(SIMPLE_SHOCK)
+  set(SIMPLE_PC_SHOCK " -lsimple_shock")
+  set(SIMPLE_PC_NLOPT " nlopt")
+endif()
+set(SIMPLE_PC_SUNDIALS "")
+foreach(lib ${SUNDIALS_LIBRARIES})
+  get_filename_component(dir ${lib} DIRECTORY)
+  get_filename_component(name ${lib} NAME_WE)
+  string(REGEX REPLACE "^lib" "" name ${name})
+  string(APPEND SIMPLE_PC_SUNDIALS " -L${dir} -l${name}")
+endforeach()
+configure_file(tools/simple.pc.in ${CMAKE_BINARY_DIR}/simple.pc @ONLY)
+install(TARGETS simple RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS simple_engine ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES engine/simple.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/simple)
+foreach(part shock:shock studies:studies report:report)
+  string(REPLACE ":" ";" part ${part})
+  list(GET part 0 dir)
+  string(TOUPPER ${dir} option)
+  if(SIMPLE_${option})
+    install(TARGETS simple_${dir} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    install(FILES ${dir}/${dir}.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/simple)
+  endif()
+endforeach()
+install(FILES ${CMAKE_BINARY_DIR}/simple.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(FILES ${CMAKE_BINARY_DIR}/simple.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/simple/models)
+if(SIMPLE_SHOCK)
+  install(DIRECTORY mountlib/ DESTINATION ${CMAKE_INSTALL_DATADIR}/simple/mountlib
+          FILES_MATCHING PATTERN "*.mnt" PATTERN "README.md" PATTERN "generate" EXCLUDE)
+endif()
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
 # Benchmarks (not tests; run by tools/bench).
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS tests/bench/*.c)
 foreach(src ${BENCH_SOURCES})
@@ -270,6 +316,9 @@ if(CMOCKA_FOUND)
       SIMPLE_CONFORMANCE_DIR="${SIMPLE_CONFORMANCE_DIR}"
       SIMPLE_MPIEXEC="${SIMPLE_MPIEXEC}"
       SIMPLE_VERSION="${PROJECT_VERSION}"
+      SIMPLE_BUILD_DIR="${CMAKE_BINARY_DIR}"
+      SIMPLE_CMAKE="${CMAKE_COMMAND}"
+      SIMPLE_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
       $<$<BOOL:${SIMPLE_SHOCK}>:SIMPLE_SHOCK>)
     add_test(NAME ${name} COMMAND ${name})
     # compiled native code goes to the build folder, never to the user's cache

@@ -170,6 +170,15 @@ int sd_sim_set_column(sd_sim *s, int column, double value)
     return SD_OK;
 }
 
+int sd_sim_constant(const sd_sim *s, int column, double *value)
+{
+    const sd_model *m = s->m;
+    if (column < 0 || column >= m->noutputs || !m->vars[m->outputs[column]].is_constant)
+        return 0;
+    *value = s->params[m->out_slot[column]];
+    return 1;
+}
+
 int sd_sim_set_gf(sd_sim *s, const char *name, const double *x, const double *y, int n,
                   sd_diags *d)
 {

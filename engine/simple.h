@@ -374,6 +374,9 @@ int sd_sim_set(sd_sim *s, const char *name, double value, sd_diags *d);
 /* The same for output column i (sd_model_find_columns), without looking a name up: for
  * callers that set the same constants run after run. SD_EMODEL when i is not a constant. */
 int sd_sim_set_column(sd_sim *s, int column, double value);
+/* 1 when output column i is a constant, with its value in this simulation (the model's, or
+ * what sd_sim_set gave it) in *value; 0 otherwise. For checks of the values a run will use. */
+int sd_sim_constant(const sd_sim *s, int column, double *value);
 /* Replaces the points of graphical function `name` (all of an arrayed one's tables, or one
  * element's) for this simulation only; the model and other simulations keep theirs. The
  * points are copied. SD_EMODEL with a diagnostic when name is not a graphical function or the
@@ -398,6 +401,27 @@ typedef int (*sd_row_fn)(void *user, double time, const double *values, int nval
 /* Runs from start to stop. Returns SD_OK, or SD_ERUN with a diagnostic naming the variable
  * and time when a value becomes NaN or infinite or the solver fails. */
 int sd_sim_run(sd_sim *s, sd_row_fn on_row, void *user, sd_diags *d);
+
+/* ---- the summary of a run or a results file (peaks.c) ---- */
+/* Per column: the largest and smallest value and the first time each was reached (NaN for a
+ * column with no number), and the last value. */
+typedef struct {
+    double max, t_max, min, t_min, last;
+} sd_peak;
+typedef struct sd_peaks sd_peaks;
+sd_peaks *sd_peaks_new(int ncols); /* NULL when out of memory */
+void sd_peaks_free(sd_peaks *p);
+/* One row of ncols values at time: allocates nothing, so a row callback (sd_row_fn) may call
+ * it. */
+void sd_peaks_row(sd_peaks *p, double time, const double *values);
+long sd_peaks_rows(const sd_peaks *p);
+double sd_peaks_start(const sd_peaks *p); /* the first row's time */
+double sd_peaks_end(const sd_peaks *p);   /* the last row's time */
+const sd_peak *sd_peaks_get(const sd_peaks *p, int i); /* NULL for no column i */
+/* Prints "Peaks from time T0 to T1 ...", then a line per column that changed (name from names)
+ * up to max_lines, how many more there are, and how many did not change (constants). The
+ * lines printed. */
+int sd_peaks_print(const sd_peaks *p, const char *const *names, int max_lines, FILE *out);
 
 /* ---- the state, for analyses (simple modes) ---- */
 /* Stocks, one per element: the state vector a run integrates. */

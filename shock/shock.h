@@ -543,6 +543,40 @@ int sd_mount_each(const char *type, const sd_mount *p,
 int sd_mount_apply_file(const char *in, const char *out, int n, const char *const *types,
                         const sd_mount *const *parts, sd_diags *d);
 
+/* ---- values outside physical sense in a SIMPLE template model (mountlib/template.c) ---- */
+/* Before a run, the constants of s (a simulation of m; file names the model in messages): a
+ * cabinet weight that is not positive is an error (SD_EMODEL: the static-equilibrium solve
+ * could only fail), a percent Cr of 1 or more a warning (a fraction of critical: 15 is 1500 %).
+ * SD_OK for a model that is not the template. */
+int sd_template_check(const sd_model *m, const sd_sim *s, const char *file, sd_diags *d);
+/* At the start of a run, values (n, every column of m) its first row: a warning for each
+ * active mount whose CT deflection at rest is beyond its type's compression or tension stroke.
+ * How many were said (0 for a model that is not the template). */
+int sd_template_check_start(const sd_model *m, const double *values, int n, const char *file,
+                            sd_diags *d);
+/* When graphical function `input` (input vx, vy or vz, velocities) is to get its points from
+ * the column headed `heading` of file: a warning when the heading (its words or its unit,
+ * "[g]", "(in/s^2)") says acceleration. 1 when it warned. */
+int sd_template_check_input(const char *input, const char *heading, const char *file,
+                            sd_diags *d);
+/* The template's table of a run, as tools/demo shows it, from the peaks p of the columns
+ * names (n): the corners' peak accelerations (point acceleration[pK, x|y|z]), the excursion
+ * envelope (excursion max|min, their last values), each active mount's CT deflection range
+ * with its bottoming and topping counts; each part only when its columns are there. How many
+ * parts it printed (0: not a template's results). */
+int sd_template_summary(const sd_peaks *p, const char *const *names, int n, FILE *out);
+/* --input FILE: the foundation's motion of a template model m from a record: a header row
+ * (time, then any of vx, vy, vz, wx, wy, wz, optionally "input vz" or with a unit, "vz
+ * [in/s]"), an optional units row, then numbers. Each column's points go into its `input ..`
+ * graphical function; the components it does not give are held at 0, said in a note; a
+ * velocity column whose heading or unit says acceleration gets a warning. SD_OK, SD_EMODEL
+ * (the reason, with the line, in d), SD_ENOMEM. */
+int sd_template_input(sd_model *m, const char *file, sd_diags *d);
+/* The moments of inertia a run of template model m used, from values (n, every column of m:
+ * a row of the run), each said to be the one provided (Ix, Iy, Iz above 0) or the uniform
+ * box's of the cabinet's width, depth and height. 1 when printed, 0 for another model. */
+int sd_template_inertia(const sd_model *m, const double *values, int n, FILE *out);
+
 /* ---- a vendor's curves as a library part (mountlib/import.c) ---- */
 typedef struct {
     const char *name;          /* the part's name: one word */

@@ -8,6 +8,7 @@
 #include "testutil.h"
 
 #include <errno.h>
+#include <math.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -272,8 +273,18 @@ static void test_run_teacup_euler(void **state)
     const cr_run *p = s->run;
     RUN(s, "run", TEACUP, "-o", out);
     cr_expect(p, 0, "");
-    snprintf(summary, sizeof summary, "%s: 241 rows of 4 variables, time 0 to 30 (euler) -> %s\n",
-             TEACUP, out);
+    /* the summary's peaks: the recurrence T' = T + 0.125 (70 - T) / 10 from 180, 240 steps,
+     * falls to 70 + 110 (1 - 0.0125)^240; the heat loss is (T - 70) / 10 */
+    double t_end = 70 + 110 * pow(1 - 0.0125, 240);
+    snprintf(summary, sizeof summary,
+             "%s: 241 rows of 4 variables, time 0 to 30 (euler) -> %s\n"
+             "\n"
+             "Peaks from time 0 to 30 (largest and smallest, and when):\n"
+             "  variable                 largest  at              smallest  at\n"
+             "  Teacup Temperature           180  0               %8.6g  30\n"
+             "  Heat Loss to Room             11  0               %8.6g  30\n"
+             "  (2 columns that did not change are not listed)\n",
+             TEACUP, out, t_end, (t_end - 70) / 10);
     assert_string_equal(p->out, summary);
 
     table t;

@@ -34,9 +34,10 @@
 #define PI 3.14159265358979323846
 #define GRAV 386.0886
 #define W 350.0
-#define IX 359.2871
-#define IY 315.4716
-#define IZ 130.8422
+/* the template's inertia: a uniform 24 x 34 x 60 in box of 350 lb (Ix, Iy, Iz are 0 there) */
+#define IX (W / GRAV * (34.0 * 34 + 60.0 * 60) / 12)
+#define IY (W / GRAV * (24.0 * 24 + 60.0 * 60) / 12)
+#define IZ (W / GRAV * (24.0 * 24 + 34.0 * 34) / 12)
 
 /* ---- a linear part and a layout ---- */
 

@@ -744,7 +744,7 @@ static void test_run_plot_and_report(void **state)
     RUN(r, "run", "models/simple/simple.xmile", "--stop", "0.3", "--vars",
         "cg acceleration,point acceleration,point relative displacement,excursion max,"
         "excursion min,mount deflection,mount force,bottoming count,topping count",
-        "--set", "cabinet weight=360", "-o", out, "--plot", dir);
+        "--set", "cabinet weight=360", "-o", out, "--plot", dir, "-q");
     cr_expect(r, 0, "");
     char want[4096];
     snprintf(want, sizeof want,

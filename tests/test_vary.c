@@ -246,6 +246,10 @@ static void test_template(void **state)
             assert_true(sd_model_constant(m, col, &base));
             sets[i].name = VY_SOSU[i];
             sets[i].value = base != 0 ? base * (1 + 0.1 * run) : 0.1 * run;
+            /* the moments of inertia are 0 in the model (the box's): given, they must be a
+             * cabinet's, not 0.1 */
+            if (base == 0 && VY_SOSU[i][0] == 'I' && run > 0)
+                sets[i].value = 300 * (1 + 0.1 * run);
         }
         for (int k = 0; k < n; k++)
             y[k] = cy[k] * (1 + 0.05 * run);

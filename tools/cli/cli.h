@@ -14,6 +14,8 @@
 #include "simple.h"
 
 enum { CLI_OK = 0, CLI_RUN_FAILED = 1, CLI_BAD_INPUT = 2 };
+/* The rows of a summary's table that fit a screen with its headings (simple run, summary). */
+enum { CLI_SCREENFUL = 20 };
 
 /* The subcommands, main.c's table. */
 int cmd_run(int argc, char **argv);
@@ -21,6 +23,7 @@ int cmd_check(int argc, char **argv);
 int cmd_info(int argc, char **argv);
 int cmd_modes(int argc, char **argv);
 int cmd_convert(int argc, char **argv);
+int cmd_summary(int argc, char **argv);
 #ifdef SIMPLE_SHOCK
 int cmd_stiffness(int argc, char **argv);
 int cmd_transmissibility(int argc, char **argv);
@@ -128,7 +131,11 @@ sd_diags *cli_start(const cli_cmd *c, int argc, char **argv, int *early);
 
 /* ---- what the subcommands share (common.c) ---- */
 
-/* Loads a model, printing every diagnostic to stderr. NULL on failure. */
+/* path, or when it is relative and not found from the current folder but an installed simple
+ * ships it (PREFIX/share/simple/PATH: models/simple/simple.xmile, models/inputs/...), that
+ * file, in buf. So the documentation's commands run from any folder after an install. */
+const char *cli_shipped_path(const char *path, char *buf, size_t size);
+/* Loads a model (cli_shipped_path), printing every diagnostic to stderr. NULL on failure. */
 sd_model *cli_load(const char *path, sd_diags *d);
 /* The same with --data files for a Vensim model's data variables (sd_model_load_data). */
 sd_model *cli_load_data(const char *path, const cli_strings *data, sd_diags *d);
@@ -156,6 +163,9 @@ int cli_assignment(const char *arg, const char *who, const char *opt, char *name
  * *npick; NULL for no list (all columns). 0, or -1 with "WHO: --vars: ..." in d. */
 int cli_pick_columns(const sd_model *m, const char *vars, const char *who, int **pick,
                      int *npick, sd_diags *d);
+/* The next name of such a list at *at (a copy the caller may change), cut out in place; NULL at
+ * the end of the list. */
+char *cli_next_name(char **at);
 /* Applies --set NAME=VALUE arguments to s ("WHO: --set needs NAME=VALUE, not ..."). 0 or -1. */
 int cli_apply_sets(sd_sim *s, const cli_strings *sets, const char *who, sd_diags *d);
 
@@ -241,6 +251,7 @@ typedef struct {
     cli_strings data;       /* --data FILE, in order */
     cli_strings mounts;     /* --mount TYPE=PART, in order */
     const char *mount_path; /* --mount-path */
+    const char *input;      /* --input RECORD.csv */
 } cli_model_args;
 
 /* The rows, for a table of arguments of type T whose cli_model_args field is F. */
@@ -255,8 +266,15 @@ typedef struct {
         {"--mount-path", "DIRS",                                                             \
          "folders or .mnt files searched for parts first (colon-separated),\n"               \
          "before $SIMPLE_MOUNT_PATH and the shipped mountlib/",                              \
-         cli_text, offsetof(T, F.mount_path)},
-#define CLI_MODEL_MOUNT_USAGE(indent) "\n" indent "[--mount TYPE=PART]... [--mount-path DIRS]"
+         cli_text, offsetof(T, F.mount_path)},                                               \
+        {"--input", "RECORD",                                                                \
+         "the SIMPLE template's foundation motion from a CSV record: time,\n"                \
+         "then any of vx, vy, vz (in/s), wx, wy, wz (rad/s), a header row and\n"             \
+         "an optional units row; the components it does not give are held at\n"             \
+         "0 (said so); --gf given as well wins over it",                                     \
+         cli_file, offsetof(T, F.input)},
+#define CLI_MODEL_MOUNT_USAGE(indent)                                                        \
+    "\n" indent "[--mount TYPE=PART]... [--mount-path DIRS] [--input RECORD.csv]"
 #else
 #define CLI_MODEL_MOUNT_OPTS(T, F)
 #define CLI_MODEL_MOUNT_USAGE(indent) ""
@@ -276,20 +294,24 @@ typedef struct {
 #define CLI_MODEL_USAGE(indent)                                                              \
     "[--set NAME=VALUE]... [--gf NAME=CSV]... [--data FILE]..." CLI_MODEL_MOUNT_USAGE(indent)
 
-/* Loads the model at path with its --data files, the --mount parts' curves and the --gf points
- * put in (*mounts: the parts, for cli_model_settle; cli_mounts_free). CLI_OK, or the exit
+/* Loads the model at path with its --data files, the --mount parts' curves, the --input
+ * record and the --gf points put in (*mounts: the parts, for cli_model_settle; cli_mounts_free). CLI_OK, or the exit
  * status with the reasons in d; who names the subcommand in messages. */
 int cli_model_load(const cli_model_args *a, const char *path, const char *who, sd_model **m,
                    cli_mounts **mounts, sd_diags *d);
-/* Gives s the parts' constants, then the --set values. CLI_OK or CLI_BAD_INPUT. */
-int cli_model_settle(const cli_model_args *a, const cli_mounts *mounts, sd_sim *s,
-                     const char *who, sd_diags *d);
+/* Gives s (a simulation of m, loaded from path) the parts' constants, then the --set values,
+ * and checks what the SIMPLE template should not run with (sd_template_check: a weight that is
+ * not positive refused, a damping of 1500 % of critical a warning). CLI_OK or CLI_BAD_INPUT. */
+int cli_model_settle(const cli_model_args *a, const cli_mounts *mounts, const sd_model *m,
+                     const char *path, sd_sim *s, const char *who, sd_diags *d);
 void cli_model_args_free(cli_model_args *a); /* the lists, not a itself */
 /* The same for a study's runs, as sd_runner_options.prepare: user a cli_model_use. SD_OK or
  * SD_EMODEL. Reads only *user, so that worker threads may share it. */
 typedef struct {
     const cli_model_args *args; /* the options */
     const cli_mounts *mounts;   /* their parts, from cli_model_load */
+    const sd_model *m;          /* the model */
+    const char *path;           /* its file, for messages */
     const char *who;            /* the subcommand, for messages */
 } cli_model_use;
 int cli_model_prepare(void *user, sd_sim *s, sd_diags *d);

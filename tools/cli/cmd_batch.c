@@ -231,7 +231,7 @@ int cmd_batch(int argc, char **argv)
     int *cols = NULL, ncols = 0;
     char *dir = NULL;
     cli_mounts *mounts = NULL;
-    cli_model_use use = {&a.mo, NULL, "batch"};
+    cli_model_use use = {&a.mo, NULL, NULL, NULL, "batch"};
     if (cli_parse(&batch_cmd, argc, argv, 1, 0, NULL, &a, d) != 0)
         goto done;
     if (!a.model) {
@@ -246,6 +246,8 @@ int cmd_batch(int argc, char **argv)
         goto done;
     status = CLI_BAD_INPUT;
     use.mounts = mounts;
+    use.m = m;
+    use.path = a.model;
     ex.m = m;
     ex.mount_path = a.mo.mount_path;
     int rc = sd_cases_read(a.cases, m, bc_expand_cell, &ex, &c, d);

@@ -71,7 +71,7 @@ int cmd_check(int argc, char **argv)
             sd_sim_options so;
             sd_sim_options_default(&so);
             sd_sim *s = sd_sim_new(m, &so, d);
-            rc = s ? cli_model_settle(&a.mo, mounts, s, "check", d) : CLI_BAD_INPUT;
+            rc = s ? cli_model_settle(&a.mo, mounts, m, models->v[i], s, "check", d) : CLI_BAD_INPUT;
             sd_sim_free(s);
         }
         sd_diags_print(d, stderr);

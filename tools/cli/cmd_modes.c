@@ -242,7 +242,7 @@ int cmd_modes(int argc, char **argv)
     sd_sim_options so;
     sd_sim_options_default(&so);
     s = sd_sim_new(m, &so, d);
-    if (!s || cli_model_settle(&a.mo, mounts, s, "modes", d) != CLI_OK)
+    if (!s || cli_model_settle(&a.mo, mounts, m, a.model, s, "modes", d) != CLI_OK)
         goto done;
     int rc = sd_modes_compute(s, &a.opt, d, &r);
     if (rc == SD_ENOMEM)

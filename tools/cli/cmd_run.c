@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "cli.h"
 
@@ -14,6 +16,7 @@ typedef struct {
     const char *vars;       /* --vars */
     cli_model_args mo;      /* --set, --gf, --data, --mount, --mount-path */
     const char *plot;       /* --plot DIR */
+    int quiet;              /* -q: no summary after the run */
     sd_sim_options opt;     /* --start ... --native */
 } run_args;
 
@@ -71,6 +74,8 @@ static const cli_opt run_opts[] = {
      RUN_OPT(rtol), .refusal = "needs a number", .label = "--rtol, --atol"},
     {"--atol", "A", NULL, cli_real, RUN_OPT(atol), .refusal = "needs a number"},
     {"--seed", "N", "seed of the random stream", run_seed, RUN_OPT(seed)},
+    {"-q", NULL, "quiet: no summary of the peaks after the run (the first line stays)",
+     cli_flag, offsetof(run_args, quiet)},
     {"--native", "M", "compile the run to native code with the system's C compiler: auto\n"
                       "(default: use code already compiled for these constants, or\n"
                       "compile when that costs less than interpreting the run;\n"
@@ -120,15 +125,61 @@ typedef struct {
     long rows;        /* rows written */
     double last_time; /* time of the last row */
     sd_sidecar *meta; /* the sidecar, which keeps the values that never change */
+    double *first;    /* every column of the first row (the state at rest), for the checks
+                         after the run; allocated before it */
+    int nfirst;
+    sd_peaks *peaks;  /* the summary of the saved columns; NULL: none (--quiet) */
+    double *saved;    /* npick: a row's saved columns, for peaks */
+    /* progress on a terminal, for a run of more than about a second */
+    int tty;          /* stderr is a terminal */
+    int drawn;        /* a progress line is on the screen */
+    double t0, next;  /* the wall clock at the start, and when to draw next (s) */
+    double start, stop, dt; /* the run's times, for "time reached" and "steps per second" */
 } run_sink;
+
+/* The wall clock, in seconds. */
+static double run_clock(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* After a second, at most ten times a second: time reached, steps per second, time left. */
+static void run_progress(run_sink *k, double time)
+{
+    double now = run_clock(), spent = now - k->t0;
+    if (now < k->next || spent < 1)
+        return;
+    k->next = now + 0.1;
+    double done = (time - k->start) / (k->stop - k->start);
+    double steps = k->dt > 0 ? (time - k->start) / k->dt : (double)k->rows;
+    double left = done > 0 ? spent * (1 - done) / done : 0;
+    fprintf(stderr, "\rrun: time %g of %g (%.0f %%), %.3g steps/s, about %.0f s left\033[K", time,
+            k->stop, 100 * done, steps / spent, left);
+    k->drawn = 1;
+}
 
 static int write_row(void *user, double time, const double *values, int n)
 {
     run_sink *k = user;
     sd_table_row(k->table, time, values, k->pick, k->pick ? k->npick : n);
     sd_sidecar_row(k->meta, values);
+    if (k->rows == 0 && k->first)
+        memcpy(k->first, values, (size_t)(n < k->nfirst ? n : k->nfirst) * sizeof *values);
+    if (k->peaks) {
+        if (k->pick) {
+            for (int i = 0; i < k->npick; i++)
+                k->saved[i] = values[k->pick[i]];
+            sd_peaks_row(k->peaks, time, k->saved);
+        } else {
+            sd_peaks_row(k->peaks, time, values);
+        }
+    }
     k->rows++;
     k->last_time = time;
+    if (k->tty)
+        run_progress(k, time);
     return cli_interrupted();
 }
 
@@ -143,7 +194,7 @@ static int run_prepare(const run_args *a, sd_model **m, sd_sim **s, cli_mounts *
     *s = sd_sim_new(*m, &a->opt, d);
     if (!*s)
         return CLI_BAD_INPUT;
-    return cli_model_settle(&a->mo, *mounts, *s, "run", d);
+    return cli_model_settle(&a->mo, *mounts, *m, a->model, *s, "run", d);
 }
 
 /* The sidecar: the model, the settings as the run uses them, and every variable's name and
@@ -226,8 +277,25 @@ static int run_write(sd_sim *s, const sd_model *m, const char *model, const char
         names[i] = sd_model_var_name(m, pick ? pick[i] : i);
     sd_table_header(table, "time", names, ncols);
     free(names);
-    *sink = (run_sink){table, pick, npick, 0, 0, meta};
-    int rc = sd_sim_run(s, write_row, sink, d);
+    int nvars = sd_model_var_count(m);
+    sink->table = table;
+    sink->pick = pick;
+    sink->npick = npick;
+    sink->meta = meta;
+    sink->first = calloc((size_t)nvars + 1, sizeof(double));
+    sink->nfirst = nvars;
+    sink->saved = calloc((size_t)npick + 1, sizeof(double));
+    sink->tty = isatty(STDERR_FILENO);
+    sink->t0 = run_clock();
+    int rc = sink->first && sink->saved ? sd_sim_run(s, write_row, sink, d) : SD_ENOMEM;
+    if (sink->drawn)
+        fprintf(stderr, "\r\033[K"); /* the progress line goes */
+#ifdef SIMPLE_SHOCK
+    if (rc == SD_OK && sink->rows > 0) /* a cabinet that starts on its stops */
+        sd_template_check_start(m, sink->first, nvars, model, d);
+#endif
+    free(sink->saved);
+    sink->saved = NULL; /* the first row stays, for the summary (run_summary) */
     if (rc == SD_OK && cli_interrupted()) {
         sd_diags_add(d, model, 0, 0, "interrupted at time %g: no output written",
                      sink->last_time);
@@ -237,6 +305,27 @@ static int run_write(sd_sim *s, const sd_model *m, const char *model, const char
     if (rc == SD_OK && crc == SD_OK)
         crc = sd_sidecar_write(meta, out, d);
     return cli_status(rc != SD_OK ? rc : crc);
+}
+
+/* After the run: the peaks of the saved columns, up to a screenful, and for the SIMPLE
+ * template its table of corners, envelope and mounts. */
+static void run_summary(const sd_model *m, const int *pick, int ncols, const sd_peaks *p,
+                        const double *first)
+{
+    const char **names = malloc((size_t)(ncols ? ncols : 1) * sizeof *names);
+    if (!names)
+        return;
+    for (int i = 0; i < ncols; i++)
+        names[i] = sd_model_var_name(m, pick ? pick[i] : i);
+    printf("\n");
+    sd_peaks_print(p, names, CLI_SCREENFUL, stdout);
+#ifdef SIMPLE_SHOCK
+    sd_template_summary(p, names, ncols, stdout);
+    sd_template_inertia(m, first, sd_model_var_count(m), stdout);
+#else
+    (void)first;
+#endif
+    free(names);
 }
 
 int cmd_run(int argc, char **argv)
@@ -281,17 +370,28 @@ int cmd_run(int argc, char **argv)
         sd_diags_add(d, a.plot, 0, 0, "--plot needs a folder, and this is a file");
         goto done;
     }
-    run_sink sink;
+    sd_specs sp;
+    sd_model_specs(m, &sp);
+    int ncols = pick ? npick : sd_model_var_count(m);
+    run_sink sink = {0};
+    sink.start = isnan(a.opt.start) ? sp.start : a.opt.start;
+    sink.stop = isnan(a.opt.stop) ? sp.stop : a.opt.stop;
+    sink.dt = isnan(a.opt.dt) ? sp.dt : a.opt.dt;
+    if (!a.quiet && !(sink.peaks = sd_peaks_new(ncols))) {
+        status = CLI_RUN_FAILED;
+        goto done;
+    }
     status = run_write(s, m, a.model, out, pick, npick, meta, &sink, d);
     if (status == CLI_OK) {
-        sd_specs sp;
-        sd_model_specs(m, &sp);
         int method = a.opt.method >= 0 ? a.opt.method : (int)sp.method;
         printf("%s: %ld rows of %d variables, time %g to %g (%s%s) -> %s\n", a.model, sink.rows,
-               pick ? npick : sd_model_var_count(m), isnan(a.opt.start) ? sp.start : a.opt.start,
-               sink.last_time, sd_method_name((sd_method)method),
+               ncols, sink.start, sink.last_time, sd_method_name((sd_method)method),
                sd_sim_native_used(s, NULL) ? ", native code" : "", out);
+        if (sink.peaks)
+            run_summary(m, pick, ncols, sink.peaks, sink.first);
     }
+    sd_peaks_free(sink.peaks);
+    free(sink.first);
     if (status == CLI_OK && a.plot)
         status = cli_plot_defaults(out, a.plot, d);
 

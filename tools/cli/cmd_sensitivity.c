@@ -365,7 +365,7 @@ int cmd_sensitivity(int argc, char **argv)
     int *cols = NULL, ncols = 0;
     char *dir = NULL;
     cli_mounts *mounts = NULL;
-    cli_model_use use = {&a.mo, NULL, "sensitivity"};
+    cli_model_use use = {&a.mo, NULL, NULL, NULL, "sensitivity"};
     if (cli_parse(&sens_cmd, argc, argv, 1, 0, NULL, &a, d) != 0)
         goto done;
     if (!a.model) {
@@ -381,6 +381,8 @@ int cmd_sensitivity(int argc, char **argv)
         goto done;
     status = CLI_BAD_INPUT;
     use.mounts = mounts;
+    use.m = m;
+    use.path = a.model;
     int rc = sn_control(&a, &c, d);
     if (rc == SD_OK)
         rc = sd_sample_new(c, m, &sample, d);

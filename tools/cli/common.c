@@ -6,13 +6,36 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
+
+const char *cli_shipped_path(const char *path, char *buf, size_t size)
+{
+    if (!path || path[0] == '/' || access(path, F_OK) == 0)
+        return path;
+    char exe[4096];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0)
+        return path;
+    exe[n] = '\0';
+    char *slash = strrchr(exe, '/');
+    if (!slash)
+        return path;
+    *slash = '\0';
+    /* PREFIX/bin/simple: the models are in PREFIX/share/simple/models */
+    if ((size_t)snprintf(buf, size, "%s/../share/simple/%s", exe, path) >= size ||
+        access(buf, F_OK) != 0)
+        return path;
+    return buf;
+}
 
 sd_model *cli_load(const char *path, sd_diags *d) { return cli_load_data(path, NULL, d); }
 
 sd_model *cli_load_data(const char *path, const cli_strings *data, sd_diags *d)
 {
+    char shipped[4200];
+    path = cli_shipped_path(path, shipped, sizeof shipped);
     sd_model *m = NULL;
     int before = sd_diags_count(d);
     int rc = data && data->n ? sd_model_load_data(path, data->v, data->n, d, &m)
@@ -130,7 +153,7 @@ int cli_apply_sets(sd_sim *s, const cli_strings *sets, const char *who, sd_diags
 /* The next name of a --vars list at *at, cut out in place: comma-separated, blanks around a
  * name dropped, a name in double quotes ("" for a quote) may hold commas, as in a CSV header.
  * NULL at the end of the list. */
-static char *cm_next_name(char **at)
+char *cli_next_name(char **at)
 {
     char *p = *at;
     if (!p)
@@ -181,7 +204,7 @@ int cli_pick_columns(const sd_model *m, const char *vars, const char *who, int *
         free(copy);
         return -1;
     }
-    for (char *at = copy, *tok; (tok = cm_next_name(&at));) {
+    for (char *at = copy, *tok; (tok = cli_next_name(&at));) {
         if (!*tok)
             continue;
         int count;

@@ -14,6 +14,7 @@ static const struct {
     {"info", cmd_info, "variables, evaluation order, stocks; --program for the compiled code"},
     {"modes", cmd_modes, "linearise at the initial state: frequencies, damping, mode shapes"},
     {"convert", cmd_convert, "write a model (Vensim .mdl or XMILE) as XMILE"},
+    {"summary", cmd_summary, "the peaks of a results file, and the template's table"},
 #ifdef SIMPLE_SHOCK /* the shock toolkit's */
     {"stiffness", cmd_stiffness, "Eq. 11 effective stiffness of a load-deflection curve and the natural frequency"},
     {"transmissibility", cmd_transmissibility, "ratio of the Fourier transforms of an output and an input"},
