@@ -47,6 +47,13 @@ typedef struct {
     int cr[3], dn[3], keff[3], scale[3];
 } dz_tcols;
 
+/* A graphical function's points given for the session (--gf). */
+typedef struct {
+    char *name; /* "LD curve[base, ct]" */
+    double *xy; /* n x, then n y (owned) */
+    int n;
+} dz_table;
+
 struct sd_design {
     sd_model *m;                   /* the template model (owned; reloaded to restore curves) */
     char *path;                    /* its file */
@@ -66,6 +73,8 @@ struct sd_design {
     char **set_name;               /* sd_design_set's constants, in order */
     double *set_value;
     int nset, capset;
+    dz_table *tab;                 /* sd_design_table's points, put in again after a reload */
+    int ntab, captab;
     char (*ov_name)[96];           /* a search's constants, applied after them */
     double *ov_value;
     int nov, capov;
@@ -234,6 +243,11 @@ void sd_design_free(sd_design *g)
         free(g->set_name[i]);
     free(g->set_name);
     free(g->set_value);
+    for (int i = 0; i < g->ntab; i++) {
+        free(g->tab[i].name);
+        free(g->tab[i].xy);
+    }
+    free(g->tab);
     free(g->ov_name);
     free(g->ov_value);
     free(g->mc);
@@ -306,6 +320,12 @@ static int dz_put_part(sd_design *g, int t, const sd_mount *p, sd_diags *d)
         for (int k = 0; k < g->nt; k++)
             if (g->part[k] && (rc = sd_mount_apply_model(g->m, g->tc[k].name, g->part[k], d)))
                 return rc;
+        /* the session's own points win over the file's, as --gf over the file in a run */
+        for (int i = 0; i < g->ntab; i++) {
+            const dz_table *tb = &g->tab[i];
+            if ((rc = sd_model_replace_gf(g->m, tb->name, tb->xy, tb->xy + tb->n, tb->n, d)))
+                return rc;
+        }
         return SD_OK;
     }
     int rc = sd_mount_apply_model(g->m, g->tc[t].name, p, d);
@@ -345,6 +365,27 @@ int sd_design_set(sd_design *g, const char *name, double value, sd_diags *d)
     g->set_value = v;
     g->set_name[g->nset] = copy;
     g->set_value[g->nset++] = value;
+    return SD_OK;
+}
+
+int sd_design_table(sd_design *g, const char *name, const double *x, const double *y, int n,
+                    sd_diags *d)
+{
+    sd_sim_free(g->s); /* a model's tables change only while no simulation of it exists */
+    g->s = NULL;
+    int rc = sd_model_replace_gf(g->m, name, x, y, n, d);
+    if (rc != SD_OK)
+        return rc;
+    char *copy = strdup(name);
+    double *xy = malloc(2 * (size_t)n * sizeof *xy);
+    if (!copy || !xy || SD_GROW(g->tab, g->captab, g->ntab + 1) != 0) {
+        free(copy);
+        free(xy);
+        return SD_ENOMEM;
+    }
+    memcpy(xy, x, (size_t)n * sizeof *xy);
+    memcpy(xy + n, y, (size_t)n * sizeof *xy);
+    g->tab[g->ntab++] = (dz_table){copy, xy, n};
     return SD_OK;
 }
 

@@ -706,6 +706,11 @@ int sd_design_part(sd_design *g, const char *type, const sd_mount *p, sd_diags *
 /* A constant set for every analysis (as --set), after the parts: SD_OK, or SD_EMODEL when the
  * model has no such constant. */
 int sd_design_set(sd_design *g, const char *name, double value, sd_diags *d);
+/* Graphical function name's points (as --gf) for every analysis, after the parts put in by
+ * sd_design_part: SD_OK, or SD_EMODEL (not a graphical function, unusable points; in d). The
+ * model written by sd_design_write keeps the file's own points. */
+int sd_design_table(sd_design *g, const char *name, const double *x, const double *y, int n,
+                    sd_diags *d);
 
 /* The report of the design as it stands. SD_OK; SD_EMODEL (unusable options or model);
  * SD_ERUN when the equilibrium or the eigen solve fails (in d); SD_ENOMEM. *out the caller's. */

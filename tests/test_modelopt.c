@@ -150,12 +150,46 @@ static void test_studies_set(void **state)
     assert_int_equal(cr_free(r), 0);
 }
 
+/* simple design takes --gf too: on a linear base CT curve of 1000 lbf/in, each base mount's
+ * CT deflection at rest is its CT load / 1000; --input, which the design analysis would not
+ * use, is refused. */
+static void test_design_gf(void **state)
+{
+    (void)state;
+    cr_run *r = cr_new("modelopt-design");
+    assert_non_null(r);
+    const char *b = cr_binary();
+    const char *curve = cr_path(r, "linear.csv", 0);
+    cr_put(curve, "deflection,force\n-3,-3000\n0,0\n3,3000\n");
+    char gf[700];
+    snprintf(gf, sizeof gf, "LD curve[base, ct]=%s", curve);
+    CR_DO(r, b, "design", TEMPLATE, "--gf", gf);
+    cr_expect(r, 0, NULL);
+    const char *m1 = strstr(r->out, "\nm1 ");
+    assert_non_null(m1);
+    char type[32], part[32];
+    double roll, shear, ct, defl;
+    assert_int_equal(sscanf(m1, " m1 %31s %31s %lf %lf %lf %lf in", type, part, &roll, &shear,
+                            &ct, &defl),
+                     6);
+    assert_string_equal(type, "base");
+    assert_close(defl, ct / 1000, 1e-4); /* both printed to 4 digits */
+    const char *rec = cr_path(r, "rec.csv", 1);
+    cr_put(rec, "time,vz\n0,0\n1,1\n");
+    CR_DO(r, b, "design", TEMPLATE, "--input", rec);
+    cr_expect(r, 2, "simple: error: design: --input changes nothing the design analysis computes "
+                    "(the static state, the modes, a velocity step's sway): give it to simple "
+                    "run\n");
+    assert_int_equal(cr_free(r), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_modes_gf),
         cmocka_unit_test(test_check),
         cmocka_unit_test(test_studies_set),
+        cmocka_unit_test(test_design_gf),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -160,12 +160,44 @@ static void test_template_table(void **state)
     assert_int_equal(cr_free(r), 0);
 }
 
+/* A run of more than a second shows its progress on a terminal (script(1) gives it one), and
+ * clears it; the same run into a pipe shows none. */
+static void test_progress(void **state)
+{
+    (void)state;
+    cr_run *r = cr_new("peaks-progress");
+    assert_non_null(r);
+    r->timeout = 300;
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd,
+             "script -qec \"'%s' run '%s' --stop 6 --native off -q --vars 'cg acceleration' "
+             "-o '%s/p.csv'\" /dev/null",
+             cr_binary(), TEMPLATE, r->dir);
+    cr_assert_ran(r, cr_shell(r, cmd));
+    assert_int_equal(r->status, 0);
+    const char *p = strstr(r->out, "\rrun: time ");
+    assert_non_null(p);
+    assert_non_null(strstr(p, " of 6 ("));
+    assert_non_null(strstr(p, " steps/s, about "));
+    assert_non_null(strstr(r->out, "\r\033[K")); /* cleared before the summary line */
+    assert_non_null(strstr(r->out, "rows of 3 variables, time 0 to 6"));
+    snprintf(cmd, sizeof cmd,
+             "'%s' run '%s' --stop 6 --native off -q --vars 'cg acceleration' -o '%s/p.csv' "
+             "2>&1 | cat",
+             cr_binary(), TEMPLATE, r->dir);
+    cr_assert_ran(r, cr_shell(r, cmd));
+    assert_int_equal(r->status, 0);
+    assert_null(strstr(r->out, "run: time"));
+    assert_int_equal(cr_free(r), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rows),
         cmocka_unit_test(test_summary_file),
         cmocka_unit_test(test_template_table),
+        cmocka_unit_test(test_progress),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -17,9 +17,7 @@
 typedef struct {
     const char *model;      /* MODEL */
     const char *out;        /* -o */
-    cli_strings sets;       /* --set NAME=VALUE */
-    cli_strings mounts;     /* --mount TYPE=PART */
-    const char *mount_path; /* --mount-path */
+    cli_model_args mo;      /* --set, --gf, --mount, --mount-path (the shared table) */
     const char *band;       /* --band LO-HI */
     const char *optimize;   /* --optimize positions|angles|parts */
     const char *bounds;     /* --bounds FILE */
@@ -29,12 +27,7 @@ typedef struct {
 } design_args;
 
 static const cli_opt design_opts[] = {
-    {"--set", "NAME=V", "override a constant (repeatable)", cli_list, offsetof(design_args, sets)},
-    {"--mount", "TYPE=PART", "put library part PART into mount type TYPE (repeatable), as for\n"
-                             "simple run; its rated load range and strokes are then checked",
-     cli_list, offsetof(design_args, mounts)},
-    {"--mount-path", "DIRS", "folders or .mnt files searched for parts first (colon-separated)",
-     cli_text, offsetof(design_args, mount_path)},
+    CLI_MODEL_OPTS(design_args, mo)
     {"--band", "LO-HI", "the frequency band (Hz) the vertical frequency should lie in, e.g. 5-12",
      cli_text, offsetof(design_args, band)},
     {"--margin", "M", "flag a mount with less than M of a CT stroke left beyond its static\n"
@@ -63,8 +56,9 @@ static const cli_opt design_opts[] = {
 static const cli_cmd design_cmd = {
     .name = "design",
     .synopsis =
-        "usage: simple design MODEL [--set NAME=VALUE]... [--mount TYPE=PART]... [--band LO-HI]\n"
-        "                     [--margin M] [--velocity V] [-o REPORT.csv|MODEL.xmile]\n"
+        "usage: simple design MODEL [--set NAME=VALUE]... [--gf NAME=CSV]... [--mount TYPE=PART]...\n"
+        "                     [--band LO-HI] [--margin M] [--velocity V]\n"
+        "                     [-o REPORT.csv|MODEL.xmile]\n"
         "       simple design MODEL --optimize positions|angles|parts [--bounds FILE]\n"
         "                     [--symmetric x,y] [--max-evals N] ... -o NEW.xmile\n"
         "\n"
@@ -394,6 +388,15 @@ static int dc_parse(int argc, char **argv, design_args *a, sd_diags *d)
         sd_diags_add(d, NULL, 0, 0, "design: no model given (see simple design --help)");
         return -1;
     }
+    /* the analysis is of the static state and the modes: a record or data would change
+     * nothing it computes, and to take them silently would be to mislead */
+    if (a->mo.input || a->mo.data.n) {
+        sd_diags_add(d, NULL, 0, 0, "design: %s changes nothing the design analysis computes (the "
+                                    "static state, the modes, a velocity step's sway): give it to "
+                                    "simple run",
+                     a->mo.input ? "--input" : "--data");
+        return -1;
+    }
     if (a->band && dc_band(a->band, &a->opt, d) != 0)
         return -1;
     if (a->optimize && strcmp(a->optimize, "positions") != 0 &&
@@ -425,27 +428,42 @@ static sd_design *dc_session(const design_args *a, sd_mountlib **lib, int *statu
     sd_design *g = sd_design_new(a->model, d);
     if (!g)
         return NULL;
-    int lrc = sd_mountlib_open(a->mount_path, lib, d);
+    int lrc = sd_mountlib_open(a->mo.mount_path, lib, d);
     if (!*lib || lrc == SD_ENOMEM) {
         *status = CLI_RUN_FAILED;
         sd_design_free(g);
         return NULL;
     }
     sd_design_library(g, *lib);
-    for (int i = 0; i < a->mounts.n; i++) {
+    for (int i = 0; i < a->mo.mounts.n; i++) {
         char type[128];
         const sd_mount *p;
-        if (cli_mount_split(a->mounts.v[i], *lib, type, sizeof type, &p, d) != 0 ||
+        if (cli_mount_split(a->mo.mounts.v[i], *lib, type, sizeof type, &p, d) != 0 ||
             sd_design_part(g, type, p, d) != SD_OK) {
             sd_design_free(g);
             return NULL;
         }
     }
-    for (int i = 0; i < a->sets.n; i++) {
+    for (int i = 0; i < a->mo.gfs.n; i++) {
+        char name[512], shipped[4200];
+        const char *file;
+        double *x = NULL, *y = NULL;
+        int n = 0, rc = SD_EMODEL;
+        if (cli_assignment(a->mo.gfs.v[i], "design", "--gf", name, sizeof name, &file, d) == 0 &&
+            sd_points_read(cli_shipped_path(file, shipped, sizeof shipped), &x, &y, &n, d) == 0)
+            rc = sd_design_table(g, name, x, y, n, d);
+        free(x);
+        free(y);
+        if (rc != SD_OK) {
+            sd_design_free(g);
+            return NULL;
+        }
+    }
+    for (int i = 0; i < a->mo.sets.n; i++) {
         char name[512];
         const char *text;
         double v;
-        if (cli_assignment(a->sets.v[i], "design", "--set", name, sizeof name, &text, d) != 0)
+        if (cli_assignment(a->mo.sets.v[i], "design", "--set", name, sizeof name, &text, d) != 0)
             break;
         if (cli_number(text, &v) != 0) {
             sd_diags_add(d, NULL, 0, 0, "design: --set %s: '%s' is not a number", name, text);
@@ -453,10 +471,10 @@ static sd_design *dc_session(const design_args *a, sd_mountlib **lib, int *statu
         }
         if (sd_design_set(g, name, v, d) != SD_OK)
             break;
-        if (i == a->sets.n - 1)
+        if (i == a->mo.sets.n - 1)
             *status = CLI_OK;
     }
-    if (a->sets.n == 0)
+    if (a->mo.sets.n == 0)
         *status = CLI_OK;
     if (*status != CLI_OK) {
         sd_design_free(g);
@@ -541,7 +559,6 @@ done:
     sd_design_free(g);
     sd_mountlib_free(lib);
     sd_diags_free(d);
-    free(a.sets.v);
-    free(a.mounts.v);
+    cli_model_args_free(&a.mo);
     return status;
 }
