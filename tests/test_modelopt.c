@@ -147,6 +147,16 @@ static void test_studies_set(void **state)
     cr_expect(r, 2, NULL);
     assert_non_null(strstr(r->err, "unknown variable 'Initial Amout'; did you mean 'Initial "
                                    "Amount'?"));
+    /* simple synthesize reads the same table: a --gf that is no graphical function is said */
+    const char *curve = cr_path(r, "c.csv", 2);
+    cr_put(curve, "0,0\n1,1\n");
+    char gf[700];
+    snprintf(gf, sizeof gf, "input wz2=%s", curve);
+    CR_DO(r, b, "synthesize", TEMPLATE, "--payoff",
+          SIMPLE_SOURCE_DIR "/models/examples/calibration.vpd", "--gf", gf, "-o",
+          cr_path(r, "syn.csv", 0));
+    cr_expect(r, 2, "simple: error: --gf: 'input wz2' is not a graphical function of " TEMPLATE
+                    "; did you mean 'input wz'?\n");
     assert_int_equal(cr_free(r), 0);
 }
 

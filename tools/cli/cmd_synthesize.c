@@ -14,7 +14,7 @@ typedef struct {
     const char *model;   /* MODEL */
     const char *payoff;  /* --payoff */
     int seed;            /* --seed */
-    cli_strings sets;    /* --set NAME=VALUE, in order */
+    cli_model_args mo;   /* --set, --gf, --data, --mount, --mount-path, --input, as run */
     const char *out;     /* -o */
     sd_sim_options opt;  /* --start ... --native */
 } syn_args;
@@ -27,8 +27,7 @@ static const cli_opt syn_opts[] = {
      cli_file, offsetof(syn_args, payoff)},
     {"--seed", "N", "the noise's seed (default 1)", cli_count,
      offsetof(syn_args, seed), 0, 2147483647, "needs a whole number, 0 or more"},
-    {"--set", "NAME=V", "the value that made the record: override a constant (repeatable)",
-     cli_list, offsetof(syn_args, sets)},
+    CLI_MODEL_OPTS(syn_args, mo)
     {"-o", "OUT", "the record, .csv or .tsv (default MODEL's name with _synthetic.csv)",
      cli_file, offsetof(syn_args, out)},
     {"--start", "T", "override the model's sim_specs", cli_real, SYN_OPT(start),
@@ -45,9 +44,10 @@ static const cli_opt syn_opts[] = {
 static const cli_cmd syn_cmd = {
     .name = "synthesize",
     .synopsis =
-        "usage: simple synthesize MODEL --payoff FILE.vpd [--seed N] [--set NAME=VALUE]...\n"
+        "usage: simple synthesize MODEL --payoff FILE.vpd [--seed N]\n"
         "                  [--start T] [--stop T] [--dt DT] [--saveper T]\n"
         "                  [--native auto|on|off] [-o OUT]\n"
+        "                  " CLI_MODEL_USAGE("                  ") "\n"
         "\n"
         "Writes a synthetic \"measured\" record for simple calibrate: MODEL run with the --set\n"
         "values, and at each saved row every payoff element's variable plus Gaussian noise of\n"
@@ -98,6 +98,7 @@ int cmd_synthesize(int argc, char **argv)
     sd_sim *s = NULL;
     sd_csv *t = NULL;
     char *out_default = NULL;
+    cli_mounts *mounts = NULL;
     if (cli_parse(&syn_cmd, argc, argv, 1, 0, NULL, &a, d) != 0)
         goto done;
     if (!a.model || !a.payoff) {
@@ -109,8 +110,9 @@ int cmd_synthesize(int argc, char **argv)
     }
     const char *out = a.out ? a.out : (out_default = cli_default_output(a.model,
                                                                         "_synthetic.csv"));
-    if (!out || !(m = cli_load(a.model, d)) || sd_payoff_read(a.payoff, &p, d) != SD_OK ||
-        !(s = sd_sim_new(m, &a.opt, d)) || cli_apply_sets(s, &a.sets, "synthesize", d) != 0 ||
+    if (!out || cli_model_load(&a.mo, a.model, "synthesize", &m, &mounts, d) != CLI_OK ||
+        sd_payoff_read(a.payoff, &p, d) != SD_OK || !(s = sd_sim_new(m, &a.opt, d)) ||
+        cli_model_settle(&a.mo, mounts, m, a.model, s, "synthesize", d) != CLI_OK ||
         sd_outfile_check(out, d) != 0)
         goto done;
     int rc = sd_synthetic(m, p, s, (unsigned long)a.seed, &t, d);
@@ -130,6 +132,7 @@ done:
     sd_payoff_free(p);
     sd_model_free(m);
     free(out_default);
-    free(a.sets.v);
+    cli_model_args_free(&a.mo);
+    cli_mounts_free(mounts);
     return status;
 }
