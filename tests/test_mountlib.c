@@ -721,6 +721,19 @@ static void test_import_library(void **state)
     sd_diags_free(d);
 }
 
+/* models/examples/trade_study.sh with a simple that does not run says so and fails, instead of
+ * a table of "(none in band)" and exit status 0. */
+static void test_trade_study_binary(void **state)
+{
+    cr_run *r = *state;
+    cr_assert_ran(r, cr_shell(r, "sh '" SIMPLE_SOURCE_DIR "/models/examples/trade_study.sh' "
+                                 "/nonexistent/simple 2>&1"));
+    assert_int_equal(r->status, 2);
+    assert_string_equal(r->out, "trade_study.sh: cannot run '/nonexistent/simple': give the "
+                                "simple binary as the first argument (build/simple in a built "
+                                "checkout)\n");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -735,6 +748,7 @@ int main(void)
         cmocka_unit_test(test_lookup_and_open),
         cmocka_unit_test_setup_teardown(test_template_binding, setup, cr_teardown),
         cmocka_unit_test_setup_teardown(test_import_library, setup, cr_teardown),
+        cmocka_unit_test_setup_teardown(test_trade_study_binary, setup, cr_teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -12,7 +12,17 @@
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
-simple=${1:-${SIMPLE:-simple}}
+simple=${1:-${SIMPLE:-}}
+if [ -z "$simple" ]; then
+    # an installed simple, else the checkout's own build
+    if command -v simple >/dev/null 2>&1; then simple=simple; else simple="$root/build/simple"; fi
+fi
+# a binary that does not run would make every family "(none in band)", and exit 0
+if ! "$simple" --version >/dev/null 2>&1; then
+    echo "trade_study.sh: cannot run '$simple': give the simple binary as the first argument" \
+        "(build/simple in a built checkout)" >&2
+    exit 2
+fi
 out=${2:-${TMPDIR:-/tmp}/simple-trade-study}
 mkdir -p "$out"
 model="$root/models/simple/simple.xmile"
