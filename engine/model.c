@@ -509,7 +509,28 @@ void sd_model_print_info(const sd_model *m, FILE *out)
             fprintf(out, " [%s]", v->notes->units);
         if (v->eqn)
             fprintf(out, " = %s", v->eqn);
+        /* an aux with a table is its input looked up, not the input: "= TIME" alone would
+         * say Contact Rate is the time */
+        if (v->gf >= 0 && v->kind != MD_GF) {
+            const xm_gf *g = m->gfs[v->gf];
+            fprintf(out, ", looked up in its graphical function (%d points, x %g to %g)", g->n,
+                    g->x[0], g->x[g->n - 1]);
+        }
         fputc('\n', out);
+        if (v->notes && v->notes->doc && *v->notes->doc) {
+            /* the doc on one line: the file's line breaks and indentation are layout */
+            fputs("           ", out);
+            int blank = 0;
+            for (const char *p = v->notes->doc; *p; p++) {
+                int space = isspace((unsigned char)*p);
+                if (!space && blank)
+                    fputc(' ', out);
+                if (!space)
+                    fputc(*p, out);
+                blank = space && (blank || p > v->notes->doc);
+            }
+            fputc('\n', out);
+        }
     }
     fprintf(out, "\nstocks:\n");
     for (int s2 = 0; s2 < m->nstocks; s2++)

@@ -661,7 +661,15 @@ static void test_info(void **state)
         "  stock  Susceptible [people] = Total_Population - Initial_Infected",
         "  flow   Infection [people/day] = Contact_Rate * Infectivity * Susceptible * Infected / "
         "Total_Population",
-        "  aux    Contact Rate [contacts/person/day] = TIME",
+        /* a lookup-valued variable says so, with its table (sir.xmile: 13 points, days 0 to
+         * 120), and every <doc> follows its variable on one line */
+        "  aux    Contact Rate [contacts/person/day] = TIME, looked up in its graphical function "
+        "(13 points, x 0 to 120)",
+        "           Contacts per person per day, as a graphical function of the day. To try "
+        "another curve: simple run sir.xmile --gf \"Contact Rate=contacts.csv\", where the "
+        "file's two columns are the day and the contact rate.",
+        "           Contacts per day that are between a susceptible and an infected person, "
+        "times the chance that such a contact passes the disease on.",
         "  aux    Reproduction Number [dimensionless] = Contact_Rate * Infectivity * "
         "Duration_of_Illness",
     };
