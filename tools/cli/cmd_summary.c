@@ -114,7 +114,7 @@ int cmd_summary(int argc, char **argv)
             row[c] = t->cols[cols[c]][r];
         sd_peaks_row(p, t->cols[0][r], row);
     }
-    printf("%s: %d rows of %d columns\n\n", a.file, t->nrows, n);
+    printf("%s: %d rows of %d column%s\n\n", a.file, t->nrows, n, n == 1 ? "" : "s");
     sd_peaks_print(p, names, a.all ? n : CLI_SCREENFUL, stdout);
 #ifdef SIMPLE_SHOCK
     sd_template_summary(p, names, n, stdout);
