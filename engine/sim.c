@@ -232,7 +232,8 @@ int sd_sim_set(sd_sim *s, const char *name, double value, sd_diags *d)
     int first = sd_model_find_columns(m, name, &count);
     if (first < 0) {
         /* a constant that is not an output column (a hidden one cannot be named) */
-        dg_error(d, m->path, 0, 0, NULL, "--set: no variable '%s' in the model", name);
+        char why[1200];
+        dg_error(d, m->path, 0, 0, NULL, "--set: %s", sd_model_unknown(m, name, why, sizeof why));
         return SD_EMODEL;
     }
     const md_var *v = &m->vars[m->outputs[first]];
@@ -254,6 +255,15 @@ int sd_sim_set_column(sd_sim *s, int column, double value)
     const md_var *v = &m->vars[m->outputs[column]];
     s->params[m->out_slot[column]] = v->nonneg_flow && !(value >= 0) ? 0.0 : value;
     return SD_OK;
+}
+
+int sd_sim_constant(const sd_sim *s, int column, double *value)
+{
+    const sd_model *m = s->m;
+    if (column < 0 || column >= m->noutputs || !m->vars[m->outputs[column]].is_constant)
+        return 0;
+    *value = s->params[m->out_slot[column]];
+    return 1;
 }
 
 int sd_sim_set_gf(sd_sim *s, const char *name, const double *x, const double *y, int n,

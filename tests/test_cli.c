@@ -8,6 +8,7 @@
 #include "testutil.h"
 
 #include <errno.h>
+#include <math.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -272,8 +273,18 @@ static void test_run_teacup_euler(void **state)
     const cr_run *p = s->run;
     RUN(s, "run", TEACUP, "-o", out);
     cr_expect(p, 0, "");
-    snprintf(summary, sizeof summary, "%s: 241 rows of 4 variables, time 0 to 30 (euler) -> %s\n",
-             TEACUP, out);
+    /* the summary's peaks: the recurrence T' = T + 0.125 (70 - T) / 10 from 180, 240 steps,
+     * falls to 70 + 110 (1 - 0.0125)^240; the heat loss is (T - 70) / 10 */
+    double t_end = 70 + 110 * pow(1 - 0.0125, 240);
+    snprintf(summary, sizeof summary,
+             "%s: 241 rows of 4 variables, time 0 to 30 (euler) -> %s\n"
+             "\n"
+             "Peaks from time 0 to 30 (largest and smallest, and when):\n"
+             "  variable                 largest  at              smallest  at\n"
+             "  Teacup Temperature           180  0               %8.6g  30\n"
+             "  Heat Loss to Room             11  0               %8.6g  30\n"
+             "  (2 columns that did not change are not listed)\n",
+             TEACUP, out, t_end, (t_end - 70) / 10);
     assert_string_equal(p->out, summary);
 
     table t;
@@ -394,7 +405,8 @@ static void test_run_vars(void **state)
     snprintf(out, sizeof out, "%s/v.csv", s->out);
     const cr_run *p = s->run;
     RUN(s, "run", TEACUP, "-o", out, "--vars", "Teacup Temperature,Tea Temperature");
-    cr_expect(p, 2, "simple: error: run: --vars: no variable 'Tea Temperature' in the model\n");
+    cr_expect(p, 2, "simple: error: run: --vars: unknown variable 'Tea Temperature'; did you mean "
+                    "'Teacup Temperature'?\n");
     assert_out_holds(s, "");
 }
 
@@ -613,8 +625,8 @@ static void test_run_quoted_names(void **state)
     /* Unquoted, the comma splits the name. */
     RUN(s, "run", "tests/data/cli/quoted_names.xmile", "-o", out, "--vars",
         "Cost, per unit");
-    cr_expect(p, 2, "simple: error: run: --vars: no variable 'Cost' in the model\n"
-                    "simple: error: run: --vars: no variable 'per unit' in the model\n");
+    cr_expect(p, 2, "simple: error: run: --vars: unknown variable 'Cost'\n"
+                    "simple: error: run: --vars: unknown variable 'per unit'\n");
     assert_out_holds(s, "");
 }
 
@@ -649,7 +661,15 @@ static void test_info(void **state)
         "  stock  Susceptible [people] = Total_Population - Initial_Infected",
         "  flow   Infection [people/day] = Contact_Rate * Infectivity * Susceptible * Infected / "
         "Total_Population",
-        "  aux    Contact Rate [contacts/person/day] = TIME",
+        /* a lookup-valued variable says so, with its table (sir.xmile: 13 points, days 0 to
+         * 120), and every <doc> follows its variable on one line */
+        "  aux    Contact Rate [contacts/person/day] = TIME, looked up in its graphical function "
+        "(13 points, x 0 to 120)",
+        "           Contacts per person per day, as a graphical function of the day. To try "
+        "another curve: simple run sir.xmile --gf \"Contact Rate=contacts.csv\", where the "
+        "file's two columns are the day and the contact rate.",
+        "           Contacts per day that are between a susceptible and an infected person, "
+        "times the chance that such a contact passes the disease on.",
         "  aux    Reproduction Number [dimensionless] = Contact_Rate * Infectivity * "
         "Duration_of_Illness",
     };

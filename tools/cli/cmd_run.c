@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "cli.h"
 
@@ -12,12 +14,9 @@ typedef struct {
     const char *model;      /* MODEL */
     const char *out;        /* -o */
     const char *vars;       /* --vars */
-    cli_strings sets;       /* --set NAME=VALUE, in order */
-    cli_strings gfs;        /* --gf NAME=CSV, in order */
-    cli_strings data;       /* --data FILE, in order */
-    cli_strings mounts;     /* --mount TYPE=PART, in order */
-    const char *mount_path; /* --mount-path */
+    cli_model_args mo;      /* --set, --gf, --data, --mount, --mount-path */
     const char *plot;       /* --plot DIR */
+    int quiet;              /* -q: no summary after the run */
     sd_sim_options opt;     /* --start ... --native */
 } run_args;
 
@@ -60,13 +59,7 @@ static const cli_opt run_opts[] = {
      cli_file, offsetof(run_args, out)},
     {"--vars", "NAMES", "comma-separated variables to write, in that order (default: all)",
      cli_text, offsetof(run_args, vars)},
-    {"--set", "NAME=V", "override a constant (repeatable)", cli_list,
-     offsetof(run_args, sets)},
-    {"--gf", "NAME=CSV", "replace graphical function NAME's points with the x,y columns of CSV",
-     cli_list, offsetof(run_args, gfs)},
-    {"--data", "FILE", "a run or table (.tab, .csv) whose columns give a Vensim model's data\n"
-                       "variables without equations their values (repeatable)",
-     cli_list, offsetof(run_args, data)},
+    CLI_MODEL_OPTS(run_args, mo)
     {"--start", "T", "override the model's sim_specs", cli_real, RUN_OPT(start),
      .refusal = "needs a number", .label = "--start, --stop, --dt, --saveper", .col = 37},
     {"--stop", "T", NULL, cli_real, RUN_OPT(stop), .refusal = "needs a number"},
@@ -81,16 +74,8 @@ static const cli_opt run_opts[] = {
      RUN_OPT(rtol), .refusal = "needs a number", .label = "--rtol, --atol"},
     {"--atol", "A", NULL, cli_real, RUN_OPT(atol), .refusal = "needs a number"},
     {"--seed", "N", "seed of the random stream", run_seed, RUN_OPT(seed)},
-#ifdef SIMPLE_SHOCK
-    {"--mount", "TYPE=PART", "put mount library part PART into the SIMPLE template's mount\n"
-                             "type TYPE (repeatable): its curves into LD curve[TYPE, axis], its\n"
-                             "percent Cr, stiffness deflection and strokes; --gf and --set given\n"
-                             "as well win over it (simple mounts --help)",
-     cli_list, offsetof(run_args, mounts)},
-    {"--mount-path", "DIRS", "folders or .mnt files searched for parts first (colon-separated),\n"
-                             "before $SIMPLE_MOUNT_PATH and the shipped mountlib/",
-     cli_text, offsetof(run_args, mount_path)},
-#endif
+    {"-q", NULL, "quiet: no summary of the peaks after the run (the first line stays)",
+     cli_flag, offsetof(run_args, quiet)},
     {"--native", "M", "compile the run to native code with the system's C compiler: auto\n"
                       "(default: use code already compiled for these constants, or\n"
                       "compile when that costs less than interpreting the run;\n"
@@ -107,11 +92,6 @@ static const cli_opt run_opts[] = {
 #endif
 };
 
-#ifdef SIMPLE_SHOCK
-#define RUN_MOUNT_USAGE " [--mount TYPE=PART]... [--mount-path DIRS]"
-#else
-#define RUN_MOUNT_USAGE ""
-#endif
 #ifdef SIMPLE_REPORT
 #define RUN_PLOT_USAGE " [--plot DIR]"
 #else
@@ -125,7 +105,7 @@ static const cli_cmd run_cmd = {
         "                  [--data FILE]... [--start T] [--stop T] [--dt DT] [--saveper T]\n"
         "                  [--method euler|rk2|rk2-heun|rk4|rk45|cvode|cvode-adams]\n"
         "                  [--rtol R] [--atol A]\n"
-        "                  [--seed N]" RUN_MOUNT_USAGE "\n"
+        "                  [--seed N]" CLI_MODEL_MOUNT_USAGE("                  ") "\n"
         "                  [--native auto|on|off]" RUN_PLOT_USAGE "\n"
         "\n"
         "Simulates MODEL (.xmile, .stmx, .itmx, or Vensim's .mdl) and writes one row per save\n"
@@ -145,15 +125,61 @@ typedef struct {
     long rows;        /* rows written */
     double last_time; /* time of the last row */
     sd_sidecar *meta; /* the sidecar, which keeps the values that never change */
+    double *first;    /* every column of the first row (the state at rest), for the checks
+                         after the run; allocated before it */
+    int nfirst;
+    sd_peaks *peaks;  /* the summary of the saved columns; NULL: none (--quiet) */
+    double *saved;    /* npick: a row's saved columns, for peaks */
+    /* progress on a terminal, for a run of more than about a second */
+    int tty;          /* stderr is a terminal */
+    int drawn;        /* a progress line is on the screen */
+    double t0, next;  /* the wall clock at the start, and when to draw next (s) */
+    double start, stop, dt; /* the run's times, for "time reached" and "steps per second" */
 } run_sink;
+
+/* The wall clock, in seconds. */
+static double run_clock(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* After a second, at most ten times a second: time reached, steps per second, time left. */
+static void run_progress(run_sink *k, double time)
+{
+    double now = run_clock(), spent = now - k->t0;
+    if (now < k->next || spent < 1)
+        return;
+    k->next = now + 0.1;
+    double done = (time - k->start) / (k->stop - k->start);
+    double steps = k->dt > 0 ? (time - k->start) / k->dt : (double)k->rows;
+    double left = done > 0 ? spent * (1 - done) / done : 0;
+    fprintf(stderr, "\rrun: time %g of %g (%.0f %%), %.3g steps/s, about %.0f s left\033[K", time,
+            k->stop, 100 * done, steps / spent, left);
+    k->drawn = 1;
+}
 
 static int write_row(void *user, double time, const double *values, int n)
 {
     run_sink *k = user;
     sd_table_row(k->table, time, values, k->pick, k->pick ? k->npick : n);
     sd_sidecar_row(k->meta, values);
+    if (k->rows == 0 && k->first)
+        memcpy(k->first, values, (size_t)(n < k->nfirst ? n : k->nfirst) * sizeof *values);
+    if (k->peaks) {
+        if (k->pick) {
+            for (int i = 0; i < k->npick; i++)
+                k->saved[i] = values[k->pick[i]];
+            sd_peaks_row(k->peaks, time, k->saved);
+        } else {
+            sd_peaks_row(k->peaks, time, values);
+        }
+    }
     k->rows++;
     k->last_time = time;
+    if (k->tty)
+        run_progress(k, time);
     return cli_interrupted();
 }
 
@@ -162,32 +188,13 @@ static int write_row(void *user, double time, const double *values, int n)
 static int run_prepare(const run_args *a, sd_model **m, sd_sim **s, cli_mounts **mounts,
                        sd_diags *d)
 {
-    if (!(*m = cli_load_data(a->model, &a->data, d)))
-        return CLI_BAD_INPUT;
-    if (a->mounts.n > 0) {
-        int rc = cli_mounts_load(&a->mounts, a->mount_path, *m, mounts, d);
-        if (rc != SD_OK)
-            return rc == SD_ENOMEM ? CLI_RUN_FAILED : CLI_BAD_INPUT;
-    }
-    for (int i = 0; i < a->gfs.n; i++) {
-        char name[512];
-        const char *file;
-        double *x = NULL, *y = NULL;
-        int n = 0;
-        if (cli_assignment(a->gfs.v[i], "run", "--gf", name, sizeof name, &file, d) != 0 ||
-            sd_points_read(file, &x, &y, &n, d) != 0)
-            return CLI_BAD_INPUT;
-        int rc = sd_model_replace_gf(*m, name, x, y, n, d);
-        free(x);
-        free(y);
-        if (rc != SD_OK)
-            return CLI_BAD_INPUT;
-    }
+    int rc = cli_model_load(&a->mo, a->model, "run", m, mounts, d);
+    if (rc != CLI_OK)
+        return rc;
     *s = sd_sim_new(*m, &a->opt, d);
-    if (!*s || cli_mounts_set(*mounts, *s, d) != SD_OK ||
-        cli_apply_sets(*s, &a->sets, "run", d) != 0)
+    if (!*s)
         return CLI_BAD_INPUT;
-    return CLI_OK;
+    return cli_model_settle(&a->mo, *mounts, *m, a->model, *s, "run", d);
 }
 
 /* The sidecar: the model, the settings as the run uses them, and every variable's name and
@@ -226,12 +233,12 @@ static sd_sidecar *run_sidecar(const sd_model *m, const run_args *a, const int *
         snprintf(num, sizeof num, "%lu", a->opt.seed);
         rc = sd_sidecar_add_note(meta, "seed", num);
     }
-    for (int i = 0; i < a->mounts.n && rc == SD_OK; i++)
-        rc = sd_sidecar_add_note(meta, "mount", a->mounts.v[i]);
-    for (int i = 0; i < a->gfs.n && rc == SD_OK; i++)
-        rc = sd_sidecar_add_note(meta, "gf", a->gfs.v[i]);
-    for (int i = 0; i < a->sets.n && rc == SD_OK; i++)
-        rc = sd_sidecar_add_note(meta, "set", a->sets.v[i]);
+    for (int i = 0; i < a->mo.mounts.n && rc == SD_OK; i++)
+        rc = sd_sidecar_add_note(meta, "mount", a->mo.mounts.v[i]);
+    for (int i = 0; i < a->mo.gfs.n && rc == SD_OK; i++)
+        rc = sd_sidecar_add_note(meta, "gf", a->mo.gfs.v[i]);
+    for (int i = 0; i < a->mo.sets.n && rc == SD_OK; i++)
+        rc = sd_sidecar_add_note(meta, "set", a->mo.sets.v[i]);
     if (rc == SD_OK) {
         for (int i = 0; i < nvars; i++) {
             names[i] = sd_model_var_name(m, i);
@@ -270,8 +277,25 @@ static int run_write(sd_sim *s, const sd_model *m, const char *model, const char
         names[i] = sd_model_var_name(m, pick ? pick[i] : i);
     sd_table_header(table, "time", names, ncols);
     free(names);
-    *sink = (run_sink){table, pick, npick, 0, 0, meta};
-    int rc = sd_sim_run(s, write_row, sink, d);
+    int nvars = sd_model_var_count(m);
+    sink->table = table;
+    sink->pick = pick;
+    sink->npick = npick;
+    sink->meta = meta;
+    sink->first = calloc((size_t)nvars + 1, sizeof(double));
+    sink->nfirst = nvars;
+    sink->saved = calloc((size_t)npick + 1, sizeof(double));
+    sink->tty = isatty(STDERR_FILENO);
+    sink->t0 = run_clock();
+    int rc = sink->first && sink->saved ? sd_sim_run(s, write_row, sink, d) : SD_ENOMEM;
+    if (sink->drawn)
+        fprintf(stderr, "\r\033[K"); /* the progress line goes */
+#ifdef SIMPLE_SHOCK
+    if (rc == SD_OK && sink->rows > 0) /* a cabinet that starts on its stops */
+        sd_template_check_start(m, sink->first, nvars, model, d);
+#endif
+    free(sink->saved);
+    sink->saved = NULL; /* the first row stays, for the summary (run_summary) */
     if (rc == SD_OK && cli_interrupted()) {
         sd_diags_add(d, model, 0, 0, "interrupted at time %g: no output written",
                      sink->last_time);
@@ -281,6 +305,27 @@ static int run_write(sd_sim *s, const sd_model *m, const char *model, const char
     if (rc == SD_OK && crc == SD_OK)
         crc = sd_sidecar_write(meta, out, d);
     return cli_status(rc != SD_OK ? rc : crc);
+}
+
+/* After the run: the peaks of the saved columns, up to a screenful, and for the SIMPLE
+ * template its table of corners, envelope and mounts. */
+static void run_summary(const sd_model *m, const int *pick, int ncols, const sd_peaks *p,
+                        const double *first)
+{
+    const char **names = malloc((size_t)(ncols ? ncols : 1) * sizeof *names);
+    if (!names)
+        return;
+    for (int i = 0; i < ncols; i++)
+        names[i] = sd_model_var_name(m, pick ? pick[i] : i);
+    printf("\n");
+    sd_peaks_print(p, names, CLI_SCREENFUL, stdout);
+#ifdef SIMPLE_SHOCK
+    sd_template_summary(p, names, ncols, stdout);
+    sd_template_inertia(m, first, sd_model_var_count(m), stdout);
+#else
+    (void)first;
+#endif
+    free(names);
 }
 
 int cmd_run(int argc, char **argv)
@@ -325,17 +370,28 @@ int cmd_run(int argc, char **argv)
         sd_diags_add(d, a.plot, 0, 0, "--plot needs a folder, and this is a file");
         goto done;
     }
-    run_sink sink;
+    sd_specs sp;
+    sd_model_specs(m, &sp);
+    int ncols = pick ? npick : sd_model_var_count(m);
+    run_sink sink = {0};
+    sink.start = isnan(a.opt.start) ? sp.start : a.opt.start;
+    sink.stop = isnan(a.opt.stop) ? sp.stop : a.opt.stop;
+    sink.dt = isnan(a.opt.dt) ? sp.dt : a.opt.dt;
+    if (!a.quiet && !(sink.peaks = sd_peaks_new(ncols))) {
+        status = CLI_RUN_FAILED;
+        goto done;
+    }
     status = run_write(s, m, a.model, out, pick, npick, meta, &sink, d);
     if (status == CLI_OK) {
-        sd_specs sp;
-        sd_model_specs(m, &sp);
         int method = a.opt.method >= 0 ? a.opt.method : (int)sp.method;
         printf("%s: %ld rows of %d variables, time %g to %g (%s%s) -> %s\n", a.model, sink.rows,
-               pick ? npick : sd_model_var_count(m), isnan(a.opt.start) ? sp.start : a.opt.start,
-               sink.last_time, sd_method_name((sd_method)method),
+               ncols, sink.start, sink.last_time, sd_method_name((sd_method)method),
                sd_sim_native_used(s, NULL) ? ", native code" : "", out);
+        if (sink.peaks)
+            run_summary(m, pick, ncols, sink.peaks, sink.first);
     }
+    sd_peaks_free(sink.peaks);
+    free(sink.first);
     if (status == CLI_OK && a.plot)
         status = cli_plot_defaults(out, a.plot, d);
 
@@ -348,10 +404,7 @@ done:
     free(out_default);
     free(meta_path);
     sd_sidecar_free(meta);
-    free(a.sets.v);
-    free(a.gfs.v);
-    free(a.data.v);
-    free(a.mounts.v);
+    cli_model_args_free(&a.mo);
     cli_mounts_free(mounts);
     return status;
 }

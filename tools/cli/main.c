@@ -14,6 +14,7 @@ static const struct {
     {"info", cmd_info, "variables, evaluation order, stocks; --program for the compiled code"},
     {"modes", cmd_modes, "linearise at the initial state: frequencies, damping, mode shapes"},
     {"convert", cmd_convert, "write a model (Vensim .mdl or XMILE) as XMILE"},
+    {"summary", cmd_summary, "the peaks of a results file, and the template's table"},
 #ifdef SIMPLE_SHOCK /* the shock toolkit's */
     {"stiffness", cmd_stiffness, "Eq. 11 effective stiffness of a load-deflection curve and the natural frequency"},
     {"transmissibility", cmd_transmissibility, "ratio of the Fourier transforms of an output and an input"},
@@ -39,7 +40,8 @@ static void usage(FILE *out)
     fprintf(out, "usage: simple COMMAND [options]\n\ncommands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(out, "  %-17s %s\n", commands[i].name, commands[i].summary);
-    fprintf(out, "\n`simple COMMAND --help` describes each command.\n");
+    fprintf(out, "\n`simple COMMAND --help` describes each command; `simple --version` says which\n"
+                 "simple this is.\n");
 }
 
 int main(int argc, char **argv)
@@ -52,10 +54,23 @@ int main(int argc, char **argv)
         usage(stdout);
         return CLI_OK;
     }
-    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("simple %s\n", SIMPLE_VERSION);
+        return CLI_OK;
+    }
+    enum { NCOMMANDS = sizeof commands / sizeof commands[0] };
+    const char *names[NCOMMANDS];
+    for (size_t i = 0; i < NCOMMANDS; i++) {
         if (strcmp(argv[1], commands[i].name) == 0)
             return commands[i].run(argc - 1, argv + 1);
-    fprintf(stderr, "simple: error: unknown command '%s'\n", argv[1]);
+        names[i] = commands[i].name;
+    }
+    const char *near = sd_suggest(argv[1], names, NCOMMANDS);
+    if (near)
+        fprintf(stderr, "simple: error: unknown command '%s'; did you mean '%s'?\n", argv[1],
+                near);
+    else
+        fprintf(stderr, "simple: error: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return CLI_BAD_INPUT;
 }
