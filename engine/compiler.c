@@ -446,7 +446,7 @@ static void cc_parse_all(cc *c)
     int n = c->nvars;
     for (int i = 0; i < n; i++) {
         cc_var *v = &c->vars[i];
-        if (v->v.kind == MD_GF || !v->src)
+        if (v->v.kind == MD_GF || !v->src || v->driven)
             continue;
         const xm_var *x = v->src;
         if (v->elems) {
@@ -595,6 +595,16 @@ static ps_node *cc_lower_node(bk_lower *L, ps_node *n, const cc_lower_env *env)
 {
     if (!n)
         return NULL;
+    if (n->kind == PS_NAME && n->nargs == 0 && n->ref_kind == 0 && n->name &&
+        strcmp(n->name, "self") == 0) {
+        /* XMILE's SELF: the variable whose equation this is (PREVIOUS(SELF, 0), SIZE(SELF)),
+         * bound before the blocks move it into helpers of their own; a variable called Self
+         * is still itself */
+        char buf[1100];
+        snprintf(buf, sizeof buf, "%sself", L->cc->vars[L->var].scope);
+        if (cc_lookup(L->cc, buf) < 0)
+            return cc_name_node(L, L->var, n->offset);
+    }
     for (int i = 0; i < n->nargs; i++) {
         n->args[i] = cc_lower_node(L, n->args[i], env);
         if (!n->args[i])
@@ -718,20 +728,11 @@ static int cc_assign_slots(cc *c)
 
 static sd_method cc_method(cc *c, const char *name)
 {
-    if (!name || !*name || strcasecmp(name, "euler") == 0)
+    if (!name || !*name)
         return SD_EULER;
-    if (strcasecmp(name, "rk4") == 0)
-        return SD_RK4;
-    if (strcasecmp(name, "rk2") == 0)
-        return SD_RK2;
-    if (strcasecmp(name, "rk45") == 0 || strcasecmp(name, "rk4auto") == 0)
-        return SD_RK45;
-    if (strcasecmp(name, "gear") == 0 || strcasecmp(name, "cvode") == 0)
-        return SD_CVODE;
-    if (strcasecmp(name, "cvode-adams") == 0)
-        return SD_CVODE_ADAMS;
-    if (strcasecmp(name, "rk2-heun") == 0)
-        return SD_RK2_HEUN;
+    int m = sd_method_parse(name); /* the command line's --method reads the same names */
+    if (m >= 0)
+        return (sd_method)m;
     dg_warning(c->d, c->file, 0, 0, NULL, "unknown integration method '%s': using Euler", name);
     return SD_EULER;
 }
@@ -1121,7 +1122,9 @@ int md_compile(sd_model *m, const xm_file *f, ar_arena *scratch, sd_diags *d)
         cc_collect_model(&c, f, &f->models[0], root);
         if (!c.over_limit) {
             cc_link_flows(&c, 0);
+            cc_conveyor_mark(&c);
             cc_parse_all(&c);
+            cc_conveyors(&c);
             cc_lower_all(&c, f);
         }
         /* names are resolved even after syntax errors elsewhere, so that a user sees every

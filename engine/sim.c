@@ -5,7 +5,9 @@
  * PREVIOUS sources. Allocation happens in sd_sim_new only. */
 #include "sim.h"
 
+#include <limits.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -26,6 +28,11 @@ void sd_sim_options_default(sd_sim_options *o)
     o->native = SD_NATIVE_AUTO;
     o->expected_runs = 1;
 }
+
+/* AUTO's judgement: a run that would interpret for less than about 0.1 s (3e-9 s per VM
+ * instruction, measured on the template) gains nothing worth a look at the cache; a longer one
+ * takes code from the cache, or has it compiled in the background while it interprets. */
+#define SIM_NATIVE_LOOK 3e7 /* VM instructions a run must execute for AUTO to look */
 
 static double sim_pick(double opt, double model) { return isnan(opt) ? model : opt; }
 
@@ -96,6 +103,44 @@ static gsl_rng *sm_rng_new(const gsl_rng_type *t)
     return r;
 }
 
+/* The slots an evaluation of the per-evaluation program can change, as merged ranges: every
+ * slot of its variables, the stocks and their derivatives. Nothing else changes during a run
+ * (constants and initial-time values are checked once, at its start), so the finite check
+ * after each step looks only there. 0, or -1 when out of memory. */
+static int sim_changing_ranges(sd_sim *s)
+{
+    const sd_model *m = s->m;
+    unsigned char *mark = calloc((size_t)m->nslots + 1, 1);
+    if (!mark)
+        return -1;
+    for (int k = 0; k < m->nflow_order; k++) {
+        const md_var *v = &m->vars[m->flow_order[k]];
+        if (v->slot >= 0)
+            memset(mark + v->slot, 1, (size_t)v->size);
+    }
+    memset(mark + m->stock_base, 1, (size_t)m->nstocks);
+    memset(mark + m->deriv_base, 1, (size_t)m->nstocks);
+    int n = 0;
+    for (int i = 0; i < m->nslots; i++)
+        n += mark[i] && (i == 0 || !mark[i - 1]);
+    s->vm_ranges = malloc((size_t)(2 * n + 2) * sizeof(int));
+    if (!s->vm_ranges) {
+        free(mark);
+        return -1;
+    }
+    s->nvm_ranges = 0;
+    for (int i = 0; i < m->nslots; i++)
+        if (mark[i] && (i == 0 || !mark[i - 1])) {
+            int e = i;
+            while (e < m->nslots && mark[e])
+                e++;
+            s->vm_ranges[2 * s->nvm_ranges] = i;
+            s->vm_ranges[2 * s->nvm_ranges++ + 1] = e;
+        }
+    free(mark);
+    return 0;
+}
+
 sd_sim *sd_sim_new(const sd_model *m, const sd_sim_options *o, sd_diags *d)
 {
     sd_sim_options def;
@@ -162,6 +207,10 @@ sd_sim *sd_sim_new(const sd_model *m, const sd_sim_options *o, sd_diags *d)
     memcpy(s->params, m->defaults, (size_t)m->nslots * sizeof(double));
     for (int g = 0; g < m->ngfs; g++)
         s->gfs[g] = m->gfs[g];
+    if (sim_changing_ranges(s) != 0) {
+        sd_sim_free(s);
+        return NULL;
+    }
     s->expected_runs = o->expected_runs > 1 ? o->expected_runs : 1;
     /* one random stream per simulation: runs in parallel never share a generator */
     s->ctx.rng = sm_rng_new(gsl_rng_mt19937);
@@ -169,6 +218,7 @@ sd_sim *sd_sim_new(const sd_model *m, const sd_sim_options *o, sd_diags *d)
         sd_sim_free(s);
         return NULL;
     }
+    s->ctx.heap = &s->heap;
     s->seed = o->seed;
     s->native_mode = o->native;
     s->native_status = NT_OFF;
@@ -180,6 +230,9 @@ sd_sim *sd_sim_new(const sd_model *m, const sd_sim_options *o, sd_diags *d)
     s->env.ctx = &s->ctx;
     s->env.ix = s->ix;
     s->env.t = &m->tables;
+    s->switch_at = -1;
+    s->switched_at = -1;
+    s->native_look = SIM_NATIVE_LOOK;
     return s;
 }
 
@@ -202,8 +255,12 @@ void sd_sim_free(sd_sim *s)
     free(s->own_gfs);
     free(s->gfs);
     free(s->vary);
+    free(s->vm_ranges);
+    sim_job_settle(s);
+    for (int b = 0; b < s->heap.n; b++)
+        free(s->heap.bufs[b].p);
+    free(s->heap.bufs);
     nt_unload(&s->native);
-    nt_source_free(&s->native_src);
     free(s->native_run);
     free(s);
 }
@@ -211,13 +268,43 @@ void sd_sim_free(sd_sim *s)
 size_t sd_sim_memory(const sd_sim *s)
 {
     const sd_model *m = s->m;
+    size_t heap = (size_t)s->heap.cap * sizeof *s->heap.bufs;
+    for (int b = 0; b < s->heap.n; b++)
+        heap += (size_t)s->heap.bufs[b].cap * sizeof(double);
     return sizeof *s + 2 * ((size_t)m->nslots + 1) * sizeof(double) +
            ((size_t)m->max_stack + 4) * sizeof(double) +
            (ig_work_size(s->method, m->nstocks) - 1) * sizeof(double) +
-           ((size_t)m->ncommit + (size_t)m->noutputs + 2) * sizeof(double);
+           ((size_t)m->ncommit + (size_t)m->noutputs + 2) * sizeof(double) + heap;
 }
 
 double sd_sim_evaluations(const sd_sim *s) { return s->evals; }
+
+/* ---- buffers of blocks ---- */
+
+/* The slot *handle holds the buffer's number + 1, zero at the start of a run; a run's first
+ * call finds its buffer again by the slot's address, so that runs after the first (studies,
+ * the equilibrium solve's trials) reuse what the first allocated. */
+double *bk_buffer(const bk_ctx *ctx, double *handle, size_t n)
+{
+    bk_heap *h = ctx->heap;
+    if (!h || n > (size_t)INT_MAX)
+        return NULL;
+    int id = (int)*handle - 1;
+    if (id < 0 || id >= h->n || h->bufs[id].owner != handle) {
+        for (id = 0; id < h->n && h->bufs[id].owner != handle; id++)
+            ;
+        if (id == h->n) {
+            if (SD_GROW(h->bufs, h->cap, h->n + 1) != 0)
+                return NULL;
+            h->bufs[h->n++] = (struct sim_buf){handle, NULL, 0};
+        }
+        *handle = id + 1;
+    }
+    struct sim_buf *b = &h->bufs[id];
+    if (SD_GROW(b->p, b->cap, (int)(n ? n : 1)) != 0)
+        return NULL;
+    return b->p;
+}
 
 int sd_sim_set(sd_sim *s, const char *name, double value, sd_diags *d)
 {
@@ -226,7 +313,8 @@ int sd_sim_set(sd_sim *s, const char *name, double value, sd_diags *d)
     int first = sd_model_find_columns(m, name, &count);
     if (first < 0) {
         /* a constant that is not an output column (a hidden one cannot be named) */
-        dg_error(d, m->path, 0, 0, NULL, "--set: no variable '%s' in the model", name);
+        char why[1200];
+        dg_error(d, m->path, 0, 0, NULL, "--set: %s", sd_model_unknown(m, name, why, sizeof why));
         return SD_EMODEL;
     }
     const md_var *v = &m->vars[m->outputs[first]];
@@ -250,6 +338,15 @@ int sd_sim_set_column(sd_sim *s, int column, double value)
     return SD_OK;
 }
 
+int sd_sim_constant(const sd_sim *s, int column, double *value)
+{
+    const sd_model *m = s->m;
+    if (column < 0 || column >= m->noutputs || !m->vars[m->outputs[column]].is_constant)
+        return 0;
+    *value = s->params[m->out_slot[column]];
+    return 1;
+}
+
 int sd_sim_set_gf(sd_sim *s, const char *name, const double *x, const double *y, int n,
                   sd_diags *d)
 {
@@ -260,6 +357,7 @@ int sd_sim_set_gf(sd_sim *s, const char *name, const double *x, const double *y,
     int rc = md_check_points(name, NULL, x, y, n, d);
     if (rc != SD_OK)
         return rc;
+    sim_job_settle(s); /* it may be reading the tables */
     for (int t = from; t < to; t++) {
         /* one block: the table, then its x and y */
         xm_gf *g = malloc(sizeof *g + 2 * (size_t)n * sizeof(double));
@@ -281,6 +379,7 @@ int sd_sim_set_gf(sd_sim *s, const char *name, const double *x, const double *y,
 void sd_sim_reset(sd_sim *s)
 {
     const sd_model *m = s->m;
+    sim_job_settle(s);
     memcpy(s->params, m->defaults, (size_t)m->nslots * sizeof(double));
     for (int g = 0; g < m->ngfs; g++) {
         free(s->own_gfs[g]);
@@ -292,6 +391,7 @@ void sd_sim_reset(sd_sim *s)
 int sd_sim_vary(sd_sim *s, const char *name, sd_diags *d)
 {
     const sd_model *m = s->m;
+    sim_job_settle(s);
     if (!s->vary) {
         size_t n = 2 * (size_t)m->nslots + 2 * (size_t)m->nvars + (size_t)m->ngfs + 1;
         s->vary = calloc(n, 1);
@@ -400,26 +500,31 @@ static int sim_find_nonfinite(const sd_sim *s)
     return -1;
 }
 
-/* 1 when some value in v[from, to) is NaN or infinite: x - x is 0 for every finite x and NaN
- * otherwise, and a NaN stays in a sum. Eight sums, so that the adds do not wait on each other
- * (the compiler may not reorder one sum of doubles). */
-static int sim_any_nonfinite(const double *v, int from, int to)
+/* The sum of v[i] - v[i] over the ranges [r[2k], r[2k + 1]): 0 when every value there is
+ * finite, NaN otherwise (x - x is 0 for every finite x and NaN else, and a NaN stays in a
+ * sum). Four sums carried across the ranges, so that the adds do not wait on each other (the
+ * compiler may not reorder one sum of doubles), and inline: a small model's few short ranges
+ * cost a few adds each step, not a call and a reduction per range. */
+static inline double sim_nonfinite_sum(const double *v, const int *r, int nr)
 {
-    double a[8] = {0};
-    int i = from;
-    for (; i + 8 <= to; i += 8) {
-        a[0] += v[i] - v[i];
-        a[1] += v[i + 1] - v[i + 1];
-        a[2] += v[i + 2] - v[i + 2];
-        a[3] += v[i + 3] - v[i + 3];
-        a[4] += v[i + 4] - v[i + 4];
-        a[5] += v[i + 5] - v[i + 5];
-        a[6] += v[i + 6] - v[i + 6];
-        a[7] += v[i + 7] - v[i + 7];
+    double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+    for (int k = 0; k < nr; k++) {
+        int i = r[2 * k];
+        const int to = r[2 * k + 1];
+        for (; i + 4 <= to; i += 4) {
+            a0 += v[i] - v[i];
+            a1 += v[i + 1] - v[i + 1];
+            a2 += v[i + 2] - v[i + 2];
+            a3 += v[i + 3] - v[i + 3];
+        }
+        if (i < to)
+            a0 += v[i] - v[i];
+        if (i + 1 < to)
+            a1 += v[i + 1] - v[i + 1];
+        if (i + 2 < to)
+            a2 += v[i + 2] - v[i + 2];
     }
-    for (; i < to; i++)
-        a[0] += v[i] - v[i];
-    return (a[0] + a[1] + a[2] + a[3] + a[4] + a[5] + a[6] + a[7]) != 0.0;
+    return (a0 + a1) + (a2 + a3);
 }
 
 static int sim_check_finite(sd_sim *s, double t)
@@ -429,12 +534,15 @@ static int sim_check_finite(sd_sim *s, double t)
     if (s->native_active && !s->full_check) {
         /* native code: only the values an evaluation changes, and the stocks, can have
          * become non-finite since the full check at the run's start */
-        const int *r = s->native_src.dyn_ranges;
-        for (int k = 0; k < s->native_src.ndyn_ranges; k++)
-            bad_seen |= sim_any_nonfinite(s->v, r[2 * k], r[2 * k + 1]);
-        bad_seen |= sim_any_nonfinite(s->v, m->stock_base, m->stock_base + m->nstocks);
+        const int stocks[2] = {m->stock_base, m->stock_base + m->nstocks};
+        bad_seen = sim_nonfinite_sum(s->v, s->native.dyn, s->native.ndyn) +
+                       sim_nonfinite_sum(s->v, stocks, 1) != 0.0;
+    } else if (!s->full_check) {
+        /* the interpreter: what its evaluation can change */
+        bad_seen = sim_nonfinite_sum(s->v, s->vm_ranges, s->nvm_ranges) != 0.0;
     } else {
-        bad_seen = sim_any_nonfinite(s->v, 0, m->nslots);
+        const int all[2] = {0, m->nslots};
+        bad_seen = sim_nonfinite_sum(s->v, all, 1) != 0.0;
     }
     s->full_check = 0;
     if (!bad_seen)
@@ -453,10 +561,20 @@ static int sim_check_finite(sd_sim *s, double t)
  * is finite, remembers PREVIOUS sources, and hands a row to the caller when save is set.
  * SD_OK, IG_STOP when the caller asked to stop, or SD_ERUN after reporting the first
  * non-finite variable. */
+static void sim_job_take(sd_sim *s);
+
 static int sim_official(void *user, double t, int save)
 {
     sd_sim *s = user;
     const sd_model *m = s->m;
+    if (s->job_active) {
+        /* a step's start: native code made in the background takes over here, invisibly, as
+         * it computes what the interpreter computes */
+        if (atomic_load_explicit(&s->job.ready, memory_order_acquire) ||
+            (s->switch_at >= 0 && s->officials >= s->switch_at))
+            sim_job_take(s);
+    }
+    s->officials++;
     s->ctx.official = 1;
     sim_eval(s, t, t);
     s->ctx.official = 0;
@@ -558,9 +676,11 @@ static int sim_solve_equilibrium(sd_sim *s)
 static int sim_initialize(sd_sim *s, sd_diags *d)
 {
     const sd_model *m = s->m;
+    sim_job_settle(s); /* it reads the values this overwrites */
     s->d = d;
     s->ctx.at_rest = 0;
     s->native_active = 0; /* the equilibrium solve and analyses evaluate with the VM */
+    s->full_check = 1;    /* every slot at the first check, only the changing ones after */
     s->evals = 0;
     memcpy(s->v, s->params, (size_t)m->nslots * sizeof(double));
     s->ctx.dt = s->dt;
@@ -620,6 +740,7 @@ int sim_initial_state_at_rest(sd_sim *s, double *y, sd_diags *d)
     vm_exec(&m->init_prog, &s->env);
     s->ctx.initial = 0;
     memcpy(y, s->v + m->stock_base, (size_t)m->nstocks * sizeof(double));
+    s->full_check = 1; /* the initial values were computed again */
     return sim_check_finite(s, s->start);
 }
 
@@ -658,14 +779,9 @@ static double sim_nt_area(void *sim, int gf, double from, double to)
     return gf_area(s->gfs[gf], from, to);
 }
 
-/* AUTO's judgement, from figures measured on the SIMPLE template (gcc 12 -O2, 2026): the VM
- * runs about 3e-9 s per instruction; gcc compiles generated code at about 4e-6 s per byte. */
-#define SIM_VM_SECONDS 3e-9       /* per VM instruction executed */
-#define SIM_CC_SECONDS 4e-6       /* per byte of generated source compiled */
-#define SIM_NATIVE_LOOK 3e7       /* VM instructions a run must execute for AUTO to look */
 enum {
-    SIM_NATIVE_MAX = 400000,      /* unrolled VM instructions: the generator stops beyond */
-    SIM_NATIVE_MAX_TEXT = 8 << 20 /* bytes of source: gcc would take minutes beyond */
+    SIM_NATIVE_MAX_TEXT = 8 << 20, /* bytes of source: gcc would take minutes beyond */
+    SIM_JOB_POLL_MS = 20,         /* how often the job looks whether it is cancelled */
 };
 
 static int sim_native_mode(const sd_sim *s)
@@ -692,13 +808,164 @@ static double sim_evals_per_step(sd_method method)
     }
 }
 
-/* After the initial values: specialise and load native code when the mode and the run call for
- * it; otherwise the VM runs, and native_status says why. */
+/* 1 when the job has been told to stop waiting. */
+static int sim_job_cancelled(sim_job *j)
+{
+    return atomic_load_explicit(&j->cancel, memory_order_relaxed) != 0;
+}
+
+/* Makes j's object: waits for another run compiling it, or generates the source and compiles
+ * it; then loads it. NT_OK with j->code, NT_PENDING when cancelled before the compiler was
+ * done (it goes on alone), or why not. Runs in the job's thread (AUTO) or the run's (ON). */
+static int sim_job_build(const sd_model *m, sim_job *j)
+{
+    int limit;
+    nt_cc_timeout(&limit);
+    int patience = (limit + 60) * 1000; /* a compilation's longest life, in ms */
+    for (int attempt = 0; attempt < 3; attempt++) {
+        int rc = nt_find(j->dir, &j->key, &j->code);
+        if (rc == NT_OK)
+            return NT_OK;
+        if (rc == NT_BUSY) {
+            /* another run is making it: wait for that, then look again */
+            for (int waited = 0; !nt_busy_wait(j->dir, &j->key, SIM_JOB_POLL_MS);
+                 waited += SIM_JOB_POLL_MS)
+                if (sim_job_cancelled(j) || waited > patience)
+                    return NT_PENDING;
+            continue;
+        }
+        nt_source src;
+        rc = nt_generate(m, &j->run, &j->key, SIM_NATIVE_MAX, &src);
+        if (rc == NT_OK && src.size > SIM_NATIVE_MAX_TEXT)
+            rc = NT_TOO_BIG;
+        if (rc != NT_OK) {
+            nt_source_free(&src);
+            return rc;
+        }
+        nt_build b;
+        rc = nt_build_start(j->dir, &j->key, &src, &b);
+        nt_source_free(&src);
+        if (rc == NT_BUSY)
+            continue; /* someone was quicker: wait for theirs */
+        if (rc != NT_OK)
+            return rc;
+        while ((rc = nt_build_wait(&b, SIM_JOB_POLL_MS)) == NT_PENDING)
+            if (sim_job_cancelled(j)) {
+                nt_build_abandon(&b);
+                return NT_PENDING;
+            }
+        if (rc == NT_COMPILE_FAILED)
+            snprintf(j->log, sizeof j->log, "%s", b.log);
+        if (rc != NT_OK)
+            return rc;
+        /* the folder under its size again, this object kept */
+        long long max;
+        nt_cache_max(&max);
+        if (max > 0)
+            nt_prune(j->dir, max, &j->key);
+        rc = nt_find(j->dir, &j->key, &j->code);
+        if (rc != NT_NOT_CACHED)
+            return rc == NT_OK ? NT_OK : NT_LOAD_FAILED;
+        /* another run's pruning took it before it was loaded: once more */
+    }
+    return NT_LOAD_FAILED;
+}
+
+/* The job's result made usable: room for the run's values of its code. */
+static int sim_job_finish(const sd_model *m, sim_job *j)
+{
+    int rc = sim_job_build(m, j);
+    if (rc == NT_OK && !(j->r = calloc((size_t)j->code.nrun + 1, sizeof(double)))) {
+        nt_unload(&j->code);
+        rc = NT_UNSUPPORTED;
+    }
+    return rc;
+}
+
+static void *sim_job_main(void *arg)
+{
+    sd_sim *s = arg;
+    s->job.status = sim_job_finish(s->m, &s->job);
+    atomic_store_explicit(&s->job.ready, 1, memory_order_release);
+    return NULL;
+}
+
+/* Native code (code, r of nrun doubles) starts evaluating now: its prologue, then every
+ * evaluation; the next finite check looks at every slot once. */
+static void sim_install(sd_sim *s)
+{
+    s->native_env = (nt_env){s, sim_nt_call, sim_nt_call_state, sim_nt_lookup, sim_nt_area};
+    s->native.constants(s->v, s->native_run);
+    s->native_active = 1;
+    s->native_status = NT_OK;
+    s->full_check = 1;
+}
+
+/* The job's object becomes the simulation's (the one loaded before, if any, unloaded). */
+static void sim_job_adopt(sd_sim *s)
+{
+    nt_unload(&s->native);
+    s->native = s->job.code;
+    memset(&s->job.code, 0, sizeof s->job.code);
+    free(s->native_run);
+    s->native_run = s->job.r;
+    s->native_nrun = s->native.nrun + 1;
+    s->job.r = NULL;
+}
+
+static void sim_job_join(sd_sim *s)
+{
+    if (s->job.started) {
+        pthread_join(s->job.thread, NULL);
+        s->job.started = 0;
+    }
+}
+
+/* At a step's start: the job is done (or a test wants it now): its code takes over. */
+static void sim_job_take(sd_sim *s)
+{
+    sim_job_join(s);
+    s->job_active = 0;
+    if (s->job.status == NT_OK) {
+        sim_job_adopt(s);
+        sim_install(s);
+        s->switched_at = s->officials;
+        return;
+    }
+    s->native_status = s->job.status;
+    if (s->job.status == NT_COMPILE_FAILED || s->job.status == NT_LOAD_FAILED) {
+        if (s->job.status == NT_COMPILE_FAILED)
+            dg_warning(s->d, s->m->path, 0, 0, NULL, "the C compiler's messages are in %s",
+                       s->job.log);
+        dg_warning(s->d, s->m->path, 0, 0, NULL, "native code not used (%s); interpreting",
+                   nt_reason(s->job.status));
+    }
+}
+
+void sim_job_settle(sd_sim *s)
+{
+    if (!s->job.started)
+        return;
+    atomic_store_explicit(&s->job.cancel, 1, memory_order_relaxed);
+    sim_job_join(s);
+    s->job_active = 0;
+    if (s->job.status == NT_OK)
+        sim_job_adopt(s); /* kept for the next run with the same key */
+    free(s->job.r);
+    s->job.r = NULL;
+}
+
+/* After the initial values: native code for the run when the mode and the run call for it,
+ * from the simulation's last run, the cache, a compilation now (ON) or one in the background
+ * (AUTO: the run interprets until it is ready); otherwise the VM runs and native_status says
+ * why. */
 static void sim_attach_native(sd_sim *s)
 {
     const sd_model *m = s->m;
     int mode = sim_native_mode(s);
     s->native_status = NT_OFF;
+    s->officials = 0;
+    s->switched_at = -1;
     if (mode == SD_NATIVE_OFF)
         return;
     double per_eval = nt_estimate(m, &m->flow_prog);
@@ -706,56 +973,78 @@ static void sim_attach_native(sd_sim *s)
     double work = per_eval * sim_evals_per_step(s->method) * (double)(s->nsteps + 1) *
                   (s->vary ? s->expected_runs : 1);
     s->native_status = NT_SHORT;
-    if (mode == SD_NATIVE_AUTO && work < SIM_NATIVE_LOOK)
+    if (mode == SD_NATIVE_AUTO && work < s->native_look)
         return;
+    /* a program the generator is sure to refuse starts no job, which would only take a core
+     * from the run to find that out (a 100 000-stage chain: the first run 1.8 x slower) */
+    if (nt_sure_too_big(&m->flow_prog, SIM_NATIVE_MAX)) {
+        s->native_status = NT_TOO_BIG;
+        if (mode == SD_NATIVE_ON)
+            dg_warning(s->d, m->path, 0, 0, NULL, "native code not used (%s); interpreting",
+                       nt_reason(NT_TOO_BIG));
+        return;
+    }
     if (s->vary && s->vary_dirty)
         sim_vary_closure(s);
-    nt_run run = {s->v, &s->ctx, s->gfs, s->vary ? s->varying : NULL,
-                  s->vary ? s->vary_gf : NULL};
-    nt_source src;
-    int rc = nt_generate(m, &run, SIM_NATIVE_MAX, &src);
-    if (rc == NT_OK && src.size > SIM_NATIVE_MAX_TEXT) {
-        nt_source_free(&src);
-        rc = NT_TOO_BIG;
-    }
-    if (rc == NT_OK) {
-        if (s->native.eval && s->native_src.size == src.size &&
-            memcmp(s->native_src.text, src.text, src.size) == 0) {
-            nt_source_free(&src); /* the same as the last run's: keep what is loaded */
-        } else {
-            nt_unload(&s->native);
-            nt_source_free(&s->native_src);
-            s->native_src = src;
-            char log[4400];
-            /* AUTO compiles when interpreting would take longer than compiling; what is in
-             * the cache it uses whatever the run's length */
-            int may_compile = mode == SD_NATIVE_ON ||
-                              work * SIM_VM_SECONDS > (double)s->native_src.size * SIM_CC_SECONDS;
-            rc = nt_load(&s->native_src, may_compile, &s->native, log, sizeof log);
-            if (rc == NT_COMPILE_FAILED)
-                dg_warning(s->d, m->path, 0, 0, NULL, "the C compiler's messages are in %s", log);
+    sim_job *j = &s->job;
+    memset(j, 0, sizeof *j);
+    j->ctx = s->ctx;
+    j->ctx.rng = NULL;  /* folded builtins never draw */
+    j->ctx.heap = NULL; /* nor touch the run's block buffers from the job's thread */
+    j->run = (nt_run){s->v, &j->ctx, s->gfs, s->vary ? s->varying : NULL,
+                      s->vary ? s->vary_gf : NULL, s->loop_min};
+    int rc = NT_UNSUPPORTED;
+    if (nt_key_of(m, &j->run, &j->key) == 0) {
+        if (s->native.handle && memcmp(&s->native.key, &j->key, sizeof j->key) == 0) {
+            sim_install(s); /* the same as the last run's: kept loaded */
+            return;
         }
+        nt_unload(&s->native);
+        rc = nt_cache_dir(j->dir, sizeof j->dir) == 0 ? NT_OK : NT_NO_CACHE;
+    }
+    long long max;
+    int secs;
+    if (rc == NT_OK && nt_cache_max(&max) != 0)
+        dg_warning(s->d, m->path, 0, 0, NULL, "SIMPLE_CACHE_MAX must be a size in bytes, "
+                   "with K, M or G after it (500M); the cache is kept under 500M");
+    if (rc == NT_OK && nt_cc_timeout(&secs) != 0)
+        dg_warning(s->d, m->path, 0, 0, NULL, "SIMPLE_CC_TIMEOUT must be whole seconds from 1 "
+                   "to 86400; the C compiler gets %d s", secs);
+    if (rc == NT_OK && mode == SD_NATIVE_AUTO) {
+        rc = nt_find(j->dir, &j->key, &j->code);
+        if (rc == NT_OK || rc == NT_LOAD_FAILED) {
+            if (rc == NT_OK && !(j->r = calloc((size_t)j->code.nrun + 1, sizeof(double)))) {
+                nt_unload(&j->code);
+                rc = NT_UNSUPPORTED;
+            }
+            if (rc == NT_OK) {
+                sim_job_adopt(s);
+                sim_install(s);
+                return;
+            }
+        }
+        /* not in the cache: made in the background, while this run interprets */
+        if (pthread_create(&j->thread, NULL, sim_job_main, s) == 0) {
+            j->started = 1;
+            s->job_active = 1;
+            s->native_status = NT_PENDING;
+            return;
+        }
+        rc = NT_UNSUPPORTED;
+    } else if (rc == NT_OK) {
+        rc = sim_job_finish(m, j);
+        if (rc == NT_OK) {
+            sim_job_adopt(s);
+            sim_install(s);
+            return;
+        }
+        if (rc == NT_COMPILE_FAILED)
+            dg_warning(s->d, m->path, 0, 0, NULL, "the C compiler's messages are in %s", j->log);
     }
     s->native_status = rc;
-    if (rc != NT_OK) {
-        nt_unload(&s->native);
-        nt_source_free(&s->native_src);
-        if (mode == SD_NATIVE_ON || rc == NT_COMPILE_FAILED || rc == NT_LOAD_FAILED)
-            dg_warning(s->d, m->path, 0, 0, NULL, "native code not used (%s); interpreting",
-                       nt_reason(rc));
-        return;
-    }
-    /* room for the run's values the code computes once: allocated here, before the steps */
-    if (SD_GROW(s->native_run, s->native_nrun, s->native_src.nrun) != 0) {
-        nt_unload(&s->native);
-        nt_source_free(&s->native_src);
-        s->native_status = NT_UNSUPPORTED;
-        return;
-    }
-    s->native_env = (nt_env){s, sim_nt_call, sim_nt_call_state, sim_nt_lookup, sim_nt_area};
-    s->native.constants(s->v, s->native_run);
-    s->native_active = 1;
-    s->full_check = 1;
+    if (mode == SD_NATIVE_ON || rc == NT_COMPILE_FAILED || rc == NT_LOAD_FAILED)
+        dg_warning(s->d, m->path, 0, 0, NULL, "native code not used (%s); interpreting",
+                   nt_reason(rc));
 }
 
 int sd_sim_native_used(const sd_sim *s, const char **why)
@@ -785,15 +1074,20 @@ int sd_sim_run(sd_sim *s, sd_row_fn on_row, void *user, sd_diags *d)
         .user = s,
         .rhs = sim_rhs,
         .official = sim_official,
-        .project = sim_clamp_stocks,
-        .commit = sim_commit,
+        .project = m->nnonneg > 0 ? sim_clamp_stocks : NULL, /* no call per step for nothing */
+        .commit = m->ncommit > 0 ? sim_commit : NULL,
         .nonneg = m->nonneg_stocks,
         .nnonneg = m->nnonneg,
         .restart = m->held_inputs || m->ncommit > 0,
     };
     ig_spec sp = {s->method, s->start, s->stop, s->dt, s->nsteps, s->save_every,
-                  s->rtol, s->atol, s->work, d, m->path};
-    return ig_run(&sys, &sp);
+                  s->rtol, s->atol, s->work, d, m->path, 0, 0, 0};
+    int rc = ig_run(&sys, &sp);
+    /* the code still in the making is the next run's: its thread is waited for only when
+     * something would change what it reads (sim_job_settle) */
+    s->job_active = 0;
+    s->native_active = 0;
+    return rc;
 }
 
 double sd_sim_rows(const sd_sim *s)

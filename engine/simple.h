@@ -35,13 +35,25 @@ typedef enum {
 } sd_method;
 
 /* Method names as the command line and `simple info` write them ("euler", "rk2", "rk2-heun",
- * "rk4", "rk45", "cvode", "cvode-adams"); sd_method_parse returns -1 for an unknown name. */
+ * "rk4", "rk45", "cvode", "cvode-adams"). sd_method_parse reads those in any case (spaces or
+ * underscores for hyphens) and the other spellings a model's method may have ("Gear" for
+ * cvode, "RK4 Auto" for rk45), as the model reader does; -1 for an unknown name. */
 const char *sd_method_name(sd_method method);
 int sd_method_parse(const char *name);
 
 /* The canonical form of a variable or column name, by which two spellings are the same name:
  * case, runs of spaces and underscores, quotes and "[e1, e2]" spacing do not count. */
 char *sd_canonical_name(const char *name, char *out, size_t size);
+
+/* "Did you mean" (suggest.c): the candidate nearest to a name that was not found, when it is
+ * near enough to be a typing slip (one edit in a name of up to 4 letters, two up to 8, else
+ * three, and always fewer than the name has letters; a swap of neighbouring letters is one
+ * edit), names compared in their canonical form; NULL when none is. The first of equally near
+ * candidates wins. */
+const char *sd_suggest(const char *name, const char *const *candidates, int n);
+/* The number of edits between the canonical forms of a and b (insert, delete, change a letter,
+ * swap two neighbours), for programs that rank candidates themselves. */
+int sd_name_distance(const char *a, const char *b);
 
 /* ---- diagnostics ---- */
 sd_diags *sd_diags_new(void);
@@ -54,6 +66,14 @@ void sd_diags_print(const sd_diags *d, FILE *out);
 const char *sd_diags_message(const sd_diags *d, int i);
 /* Records an error that does not come from a model file (usage, data files). */
 void sd_diags_add(sd_diags *d, const char *file, int line, int col, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+/* Records a warning, FILE: warning: MESSAGE: a value that is allowed but outside what is
+ * physically sensible (a damping of 1500 % of critical, say), or an input that may not be what
+ * was meant. Not counted by sd_diags_errors. */
+void sd_diags_warning(sd_diags *d, const char *file, int line, int col, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 5, 6)))
 #endif
@@ -363,6 +383,10 @@ int sd_model_find_var(const sd_model *m, const char *name);
 /* The columns a name stands for: one for a scalar or an element, all of an array's (they are
  * consecutive) for an array's own name. Returns the first and sets *count, or -1 and 0. */
 int sd_model_find_columns(const sd_model *m, const char *name, int *count);
+/* Why name finds no column, for the end of a message, into buf (returned): "unknown variable
+ * 'cabinet wieght'; did you mean 'cabinet weight'?", "'mount position' has no element [m1,q];
+ * did you mean 'mount position[m1,x]'?", or that something follows the subscript's ']'. */
+const char *sd_model_unknown(const sd_model *m, const char *name, char *buf, size_t size);
 /* Kind as text: "stock", "flow", "aux", "gf" (a standalone graphical function). */
 const char *sd_model_var_kind(const sd_model *m, int i);
 const char *sd_model_var_units(const sd_model *m, int i); /* NULL when absent */
@@ -415,6 +439,9 @@ int sd_sim_set(sd_sim *s, const char *name, double value, sd_diags *d);
 /* The same for output column i (sd_model_find_columns), without looking a name up: for
  * callers that set the same constants run after run. SD_EMODEL when i is not a constant. */
 int sd_sim_set_column(sd_sim *s, int column, double value);
+/* 1 when output column i is a constant, with its value in this simulation (the model's, or
+ * what sd_sim_set gave it) in *value; 0 otherwise. For checks of the values a run will use. */
+int sd_sim_constant(const sd_sim *s, int column, double *value);
 /* Replaces the points of graphical function `name` (all of an arrayed one's tables, or one
  * element's) for this simulation only; the model and other simulations keep theirs. The
  * points are copied. SD_EMODEL with a diagnostic when name is not a graphical function or the
@@ -450,6 +477,26 @@ double sd_sim_rows(const sd_sim *s);
  * at SD_CELL_MAX, stays within the model's limit output-bytes; else SD_EMODEL with the reason
  * at path in d. For refusing a run before it starts. */
 int sd_sim_check_output(const sd_sim *s, int columns, const char *path, sd_diags *d);
+/* ---- the summary of a run or a results file (peaks.c) ---- */
+/* Per column: the largest and smallest value and the first time each was reached (NaN for a
+ * column with no number), and the last value. */
+typedef struct {
+    double max, t_max, min, t_min, last;
+} sd_peak;
+typedef struct sd_peaks sd_peaks;
+sd_peaks *sd_peaks_new(int ncols); /* NULL when out of memory */
+void sd_peaks_free(sd_peaks *p);
+/* One row of ncols values at time: allocates nothing, so a row callback (sd_row_fn) may call
+ * it. */
+void sd_peaks_row(sd_peaks *p, double time, const double *values);
+long sd_peaks_rows(const sd_peaks *p);
+double sd_peaks_start(const sd_peaks *p); /* the first row's time */
+double sd_peaks_end(const sd_peaks *p);   /* the last row's time */
+const sd_peak *sd_peaks_get(const sd_peaks *p, int i); /* NULL for no column i */
+/* Prints "Peaks from time T0 to T1 ...", then a line per column that changed (name from names)
+ * up to max_lines, how many more there are, and how many did not change (constants). The
+ * lines printed. */
+int sd_peaks_print(const sd_peaks *p, const char *const *names, int max_lines, FILE *out);
 
 /* ---- the state, for analyses (simple modes) ---- */
 /* Stocks, one per element: the state vector a run integrates. */

@@ -538,6 +538,37 @@ static const char *attr_any_ns(xm_reader *r, xmlNode *n, const char *local)
     return NULL;
 }
 
+/* A name attribute: XMILE writes a line break inside a display name as a backslash and an n
+ * (Stella's "size of one\ntime lynx harvest", drawn on two lines); as a name it is one blank,
+ * so that output columns are headed "size of one time lynx harvest" as Stella heads them.
+ * Equations spell the same name with blanks or underscores, which name the same variable. Two
+ * backslashes are one, as in an equation's quoted name, so that a name that really holds a
+ * backslash before an n (Vensim's "Stock with \n Newline", which simple convert writes with
+ * the backslash doubled) keeps it. */
+static const char *name_attr(xm_reader *r, xmlNode *n, const char *name)
+{
+    const char *s = attr(r, n, name);
+    if (!s || (!strstr(s, "\\n") && !strstr(s, "\\\\")))
+        return s;
+    char *out = need(r, ar_strdup(r->a, s));
+    if (!out)
+        return s;
+    char *w = out;
+    for (const char *p = s; *p; p++) {
+        if (p[0] == '\\' && p[1] == 'n') {
+            *w++ = ' ';
+            p++;
+        } else if (p[0] == '\\' && p[1] == '\\') {
+            *w++ = '\\';
+            p++;
+        } else {
+            *w++ = *p;
+        }
+    }
+    *w = '\0';
+    return out;
+}
+
 static char *content(xm_reader *r, xmlNode *n) { return node_text(r, n); }
 
 static char *trim(char *s)
@@ -866,12 +897,48 @@ static void read_module(xm_reader *r, xmlNode *n, xm_var *v)
     }
 }
 
+/* A stock's <conveyor>: <len> (required), <capacity>, <in_limit>, <arrest>, <sample>, and
+ * the attributes; the options SIMPLE does not compute are refused here rather than run
+ * otherwise. */
+static xm_conveyor *read_conveyor(xm_reader *r, xmlNode *n, const char *var)
+{
+    xm_conveyor *cv = alloc(r, 1, sizeof *cv);
+    if (!cv)
+        return NULL;
+    cv->pos = elem_pos(r, n);
+    for (xmlNode *c = first(n); c; c = next(c)) {
+        if (!is_xmile(c))
+            continue;
+        if (is(c, "len"))
+            cv->len = equation(r, c, &cv->len_pos);
+        else if (is(c, "capacity"))
+            cv->capacity = equation(r, c, &cv->capacity_pos);
+        else if (is(c, "in_limit"))
+            cv->in_limit = equation(r, c, &cv->in_limit_pos);
+        else if (is(c, "arrest"))
+            cv->arrest = equation(r, c, &cv->arrest_pos);
+        else if (is(c, "sample"))
+            cv->sample = equation(r, c, &cv->sample_pos);
+    }
+    static const char *const flags[] = {"discrete", "exponential_leak", "batch_integrity"};
+    for (size_t k = 0; k < sizeof flags / sizeof flags[0]; k++) {
+        const char *f = attr(r, n, flags[k]);
+        if (f && strcasecmp(f, "true") == 0)
+            error(r, cv->pos, var, "conveyor option %s=\"true\" is not supported", flags[k]);
+    }
+    const char *one = attr(r, n, "one_at_a_time");
+    cv->one_at_a_time = !(one && strcasecmp(one, "false") == 0);
+    if (!cv->len || !*cv->len)
+        error(r, cv->pos, var, "a <conveyor> needs its transit time, <len>");
+    return cv;
+}
+
 static void read_var(xm_reader *r, xmlNode *n, xm_kind kind, xm_var *v)
 {
     v->kind = kind;
     v->pos = elem_pos(r, n);
     v->non_negative = -1;
-    v->name = attr(r, n, "name");
+    v->name = name_attr(r, n, "name");
     if (!v->name)
         error(r, v->pos, NULL, "<%s> without a name", (const char *)n->name);
     const char *var = v->name;
@@ -934,7 +1001,7 @@ static void read_var(xm_reader *r, xmlNode *n, xm_kind kind, xm_var *v)
             for (xmlNode *d = first(c); d; d = next(d)) {
                 if (!is(d, "dim"))
                     continue;
-                const char *dn = attr(r, d, "name");
+                const char *dn = name_attr(r, d, "name");
                 if (!dn)
                     error(r, elem_pos(r, d), var, "<dim> without a name");
                 else
@@ -944,11 +1011,33 @@ static void read_var(xm_reader *r, xmlNode *n, xm_kind kind, xm_var *v)
             /* one without a subscript is reported and left out: the file is refused anyway */
             if (read_element(r, c, var, &v->elements[v->n_elements]) == 0)
                 v->n_elements++;
-        } else if (is(c, "conveyor") || is(c, "queue") || is(c, "leak")) {
-            warning(r, elem_pos(r, c), var, "<%s> is not supported; read as a plain %s", tag,
-                    kind == XM_STOCK ? "stock" : "flow");
+        } else if (is(c, "conveyor") && kind == XM_STOCK) {
+            v->conveyor = read_conveyor(r, c, var);
+        } else if (is(c, "queue") && kind == XM_STOCK) {
+            v->queue = 1;
+        } else if (is(c, "leak") && kind == XM_FLOW) {
+            v->leak = 1;
+            v->leak_pos = elem_pos(r, c);
+            const char *e = equation(r, c, &v->leak_pos);
+            v->leak_eqn = e && *e ? e : NULL;
+        } else if (is(c, "overflow") && kind == XM_FLOW) {
+            v->overflow = 1;
+        } else if (is(c, "leak_integers")) {
+            warning(r, elem_pos(r, c), var, "<leak_integers> is not supported: fractions leak");
         }
     }
+    v->leak_start = 0;
+    v->leak_end = 1;
+    const char *ls = attr(r, n, "leak_start"), *le = attr(r, n, "leak_end");
+    if (ls && (number(ls, &v->leak_start) != 0 || !(v->leak_start >= 0 && v->leak_start <= 1)))
+        error(r, v->pos, var, "leak_start must be a number from 0 to 1, not '%.40s'", ls);
+    if (le && (number(le, &v->leak_end) != 0 || !(v->leak_end >= 0 && v->leak_end <= 1)))
+        error(r, v->pos, var, "leak_end must be a number from 0 to 1, not '%.40s'", le);
+    if (v->leak_end < v->leak_start)
+        error(r, v->pos, var, "leak_end (%g) is before leak_start (%g)", v->leak_end,
+              v->leak_start);
+    if (v->conveyor && v->queue)
+        error(r, v->pos, var, "a stock is a conveyor or a queue, not both");
 }
 
 /* Skipping changes the model's meaning only for something shaped like a variable. */
@@ -1104,7 +1193,7 @@ static void check_elems(xm_reader *r, const xm_dim *dim, const xm_pos *where)
 static void read_dim(xm_reader *r, xmlNode *n, xm_dim *dim)
 {
     dim->pos = elem_pos(r, n);
-    dim->name = attr(r, n, "name");
+    dim->name = name_attr(r, n, "name");
     dim->maps_to = attr(r, n, "maps_to");
     int errors = r->nerr;
     if (!dim->name)
@@ -1124,7 +1213,7 @@ static void read_dim(xm_reader *r, xmlNode *n, xm_dim *dim)
         for (xmlNode *c = first(n); c; c = next(c)) {
             if (!is(c, "elem"))
                 continue;
-            const char *e = attr(r, c, "name");
+            const char *e = name_attr(r, c, "name");
             if (!e) {
                 error(r, elem_pos(r, c), dim->name, "<elem> without a name");
                 e = "";

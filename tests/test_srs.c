@@ -708,6 +708,7 @@ static void test_cli_default_name(void **state)
     write_half_sine(c, ".hs");
     CLI(c, ".hs", "--column", "accel", "--fmin", "10", "--fmax", "100");
     cr_expect(c, 0, NULL);
+    assert_null(strstr(c->err, "warning")); /* 100 Hz: 100 samples a cycle */
     assert_non_null(strstr(c->out, "-> .hs-srs.csv\n"));
     write_half_sine(c, "hs.v2.csv");
     CLI(c, "hs.v2.csv", "--column", "accel", "--fmin", "10", "--fmax", "100");
@@ -730,6 +731,10 @@ static void test_cli_half_sine(void **state)
     assert_non_null(strstr(c->err, "hs.csv: note: 4.88 samples per cycle at 2048 Hz: "
                                    "frequencies from 406.375 Hz up were computed on the record "
                                    "interpolated linearly by an integer factor (up to 6)"));
+    /* 2048 Hz is above a tenth of the 10 kHz sampling rate: said, with where it ended */
+    assert_non_null(strstr(c->err, "hs.csv: warning: the spectrum ends at 2048 Hz, above a "
+                                   "tenth of the sampling rate (10000 Hz): fewer than 10 samples "
+                                   "a cycle there"));
     table *t = read_table(c, "hs-srs.csv");
     assert_int_equal(t->ncols, 1 + 2 * 3 * 5);
     assert_int_equal(t->nrows, 67); /* 1 Hz to 2048 Hz: 11 octaves */
@@ -847,11 +852,12 @@ static void test_cli_errors(void **state)
     cr_run *c = *state;
     write_half_sine(c, "hs.csv");
     CLI(c, "hs.csv", "--column", "accl");
-    cr_expect(c, 2, "hs.csv:1: error: no column 'accl' (the columns are 'time', 'accel', "
+    cr_expect(c, 2, "hs.csv:1: error: no column 'accl'; did you mean 'accel'?\n");
+    CLI(c, "hs.csv", "--column", "force");
+    cr_expect(c, 2, "hs.csv:1: error: no column 'force' (the columns are 'time', 'accel', "
                     "'other')\n");
     CLI(c, "hs.csv", "--column", "accel", "--time", "tme");
-    cr_expect(c, 2, "hs.csv:1: error: no column 'tme' (the columns are 'time', 'accel', "
-                    "'other')\n");
+    cr_expect(c, 2, "hs.csv:1: error: no column 'tme'; did you mean 'time'?\n");
     write_file(c, "nan.csv", "time,a\n0,1\n0.001,2\n# a comment\n\n0.002,NaN\n0.003,0\n");
     CLI(c, "nan.csv", "--column", "a");
     cr_expect(c, 2, "nan.csv:6:7: error: column 'a': 'NaN' is not a finite number\n");

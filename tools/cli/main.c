@@ -20,6 +20,7 @@ static const struct {
     {"info", cmd_info, "variables, evaluation order, stocks; --program for the compiled code"},
     {"modes", cmd_modes, "linearise at the initial state: frequencies, damping, mode shapes", 1},
     {"convert", cmd_convert, "write a model (Vensim .mdl or XMILE) as XMILE", 1},
+    {"summary", cmd_summary, "the peaks of a results file, and the template's table", 0},
 #ifdef SIMPLE_SHOCK /* the shock toolkit's */
     {"stiffness", cmd_stiffness, "Eq. 11 effective stiffness of a load-deflection curve and the natural frequency", 1},
     {"transmissibility", cmd_transmissibility, "ratio of the Fourier transforms of an output and an input", 1},
@@ -45,7 +46,8 @@ static void usage(FILE *out)
     fprintf(out, "usage: simple COMMAND [options]\n\ncommands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(out, "  %-17s %s\n", commands[i].name, commands[i].summary);
-    fprintf(out, "\n`simple COMMAND --help` describes each command.\n");
+    fprintf(out, "\n`simple COMMAND --help` describes each command; `simple --version` says which\n"
+                 "simple this is.\n");
 }
 
 /* `-o -` (or /dev/stdout) of a subcommand whose output is one file: the results go to the
@@ -114,7 +116,13 @@ int main(int argc, char **argv)
         usage(stdout);
         return CLI_OK;
     }
-    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("simple %s\n", SIMPLE_VERSION);
+        return CLI_OK;
+    }
+    enum { NCOMMANDS = sizeof commands / sizeof commands[0] };
+    const char *names[NCOMMANDS];
+    for (size_t i = 0; i < NCOMMANDS; i++) {
         if (strcmp(argv[1], commands[i].name) == 0) {
             char fdname[32]; /* -o's new value when it was -: lives as long as argv */
             if (guard_inputs(argc, argv) != 0 ||
@@ -122,7 +130,14 @@ int main(int argc, char **argv)
                 return CLI_BAD_INPUT;
             return commands[i].run(argc - 1, argv + 1);
         }
-    fprintf(stderr, "simple: error: unknown command '%s'\n", argv[1]);
+        names[i] = commands[i].name;
+    }
+    const char *near = sd_suggest(argv[1], names, NCOMMANDS);
+    if (near)
+        fprintf(stderr, "simple: error: unknown command '%s'; did you mean '%s'?\n", argv[1],
+                near);
+    else
+        fprintf(stderr, "simple: error: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return CLI_BAD_INPUT;
 }
