@@ -1529,7 +1529,8 @@ static void ng_hash_bytes(ng_hash *h, const void *p, size_t n)
         ng_mix(h, w);
     }
     uint64_t w = 0;
-    memcpy(&w, s, n);
+    if (n > 0) /* s may be NULL for nothing (a block without native code): memcpy wants neither */
+        memcpy(&w, s, n);
     ng_mix(h, w ^ ((uint64_t)n << 56) ^ 0x5bd1e995ull); /* the tail and the length */
 }
 

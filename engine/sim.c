@@ -240,6 +240,8 @@ void sd_sim_free(sd_sim *s)
 {
     if (!s)
         return;
+    /* first: a background compilation still reads the values and tables freed below */
+    sim_job_settle(s);
     free(s->v);
     free(s->params);
     free(s->stack);
@@ -256,7 +258,6 @@ void sd_sim_free(sd_sim *s)
     free(s->gfs);
     free(s->vary);
     free(s->vm_ranges);
-    sim_job_settle(s);
     for (int b = 0; b < s->heap.n; b++)
         free(s->heap.bufs[b].p);
     free(s->heap.bufs);

@@ -23,6 +23,8 @@ static void sh_ok(cr_run *r, const char *command)
 static void test_install(void **state)
 {
     (void)state;
+    /* the installed libraries carry the sanitizers' calls, which a plain cc cannot link */
+    tu_skip_asan("a program built against the installed libraries is linked without it");
     cr_run *r = cr_new("install");
     assert_non_null(r);
     r->timeout = 300;

@@ -327,8 +327,12 @@ static void test_cli_sdof(void **state)
                                     "is below 1e-06 of its peak are left out: no ratio there\n"));
     assert_non_null(strstr(r->out, "24000 samples, dt = 0.001 s, window none; transformed as "
                                     "24000 samples: df = 0.0416667 Hz\n"));
-    const char *p = strstr(r->out, "peak 1: ");
-    assert_non_null(p);
+    const char *found = strstr(r->out, "peak 1: ");
+    assert_non_null(found);
+    /* a copy of the line: r->out is replaced by the next run, and the line is wanted later */
+    char peak_line[200];
+    snprintf(peak_line, sizeof peak_line, "%.*s", (int)strcspn(found, "\n"), found);
+    const char *p = peak_line;
     double fpk, tpk;
     assert_int_equal(sscanf(p, "peak 1: %lf Hz, transmissibility %lf", &fpk, &tpk), 2);
     /* printed to 6 digits: the bin nearest to the closed form's peak, 9.975 Hz */
@@ -368,8 +372,7 @@ static void test_cli_sdof(void **state)
 
     /* the input and the output in two files, both columns called accel: the same peak */
     char want[200];
-    const char *eol = strchr(p, '\n');
-    snprintf(want, sizeof want, "%.*s", (int)(eol - p), p);
+    snprintf(want, sizeof want, "%s", p);
     const char *in = cr_path(r, "in.csv", 2), *outf = cr_path(r, "out.csv", 3);
     FILE *fi = fopen(in, "w"), *fo = fopen(outf, "w");
     assert_non_null(fi);
