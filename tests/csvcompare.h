@@ -1,8 +1,8 @@
 /* csvcompare.h: reading a reference output (output.tab / output.csv) and comparing a run with
  * it by the rules of the conformance suite (spec/conformance.md in the shared folder): any
  * line ending, tab or comma, blank cell = the value above, rows matched by time, names
- * normalised, the suite tolerance and a strict one. Test-only code: it knows nothing of the engine, so it can
- * be tested on its own (tests/test_csvcompare.c) and fed by any runner. */
+ * normalised, the suite tolerance and a strict one. Test-only code: it knows nothing of the
+ * engine, so it can be tested on its own (tests/test_csvcompare.c) and fed by any runner. */
 #ifndef SIMPLE_CSVCOMPARE_H
 #define SIMPLE_CSVCOMPARE_H
 
