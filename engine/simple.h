@@ -180,6 +180,10 @@ void sd_table_cells(sd_table *t, const char *const *cells, int n);
 int sd_table_close(sd_table *t, int keep, sd_diags *d);
 /* The shortest decimal text (at most 17 digits) that reads back as exactly x; -0 as 0. */
 void sd_format_double(char *buf, size_t size, double x);
+/* The next name of a list of column names at *at ("a, b[x, y], \"c, d\""), cut out in place:
+ * comma-separated, blanks around a name dropped, commas inside [...] part of the name, a name
+ * in double quotes ("" for a quote) may hold commas, as in a CSV header. NULL at the end. */
+char *sd_next_name(char **at);
 
 /* ---- search bounds: the parameter lines of Vensim's optimization control files ---- */
 /* "MIN <= NAME <= MAX" or "MIN <= NAME = INITIAL <= MAX", then optionally "| ..." (Vensim's

@@ -450,3 +450,36 @@ int sd_table_close(sd_table *t, int keep, sd_diags *d)
     free(t);
     return rc;
 }
+
+char *sd_next_name(char **at)
+{
+    char *p = *at;
+    if (!p)
+        return NULL;
+    while (isspace((unsigned char)*p))
+        p++;
+    char *name = p, *w = p;
+    if (*p == '"') {
+        name = w = ++p;
+        while (*p && !(*p == '"' && p[1] != '"')) {
+            if (*p == '"')
+                p++;
+            *w++ = *p++;
+        }
+        if (*p == '"')
+            p++;
+        while (*p && *p != ',')
+            p++;
+    } else {
+        int depth = 0; /* commas inside [e1, e2] belong to the name */
+        while (*p && (*p != ',' || depth > 0)) {
+            depth += (*p == '[') - (*p == ']');
+            *w++ = *p++;
+        }
+        while (w > name && isspace((unsigned char)w[-1]))
+            w--;
+    }
+    *at = *p == ',' ? p + 1 : NULL;
+    *w = '\0';
+    return name;
+}

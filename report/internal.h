@@ -24,10 +24,6 @@ int pr_header_line(const sd_results *r);
 #define PR_NAME 512
 /* 1 when a and b are the same name in any spelling. */
 int pr_same_name(const char *a, const char *b);
-/* The next name of a comma-separated list at *at, cut out in place: blanks around a name
- * dropped, commas inside [ ] belong to the name, a name in double quotes may hold commas.
- * NULL at the end. */
-char *pr_next_name(char **at);
 /* Splits "point acceleration[p1,x]" into the base name (before '[', blanks trimmed) and the
  * subscripts ("p1,x"; "" for a scalar). 0, or -1 when a buffer is too small. */
 int pr_split_element(const char *name, char *base, size_t bsize, char *subs, size_t ssize);

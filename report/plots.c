@@ -151,7 +151,7 @@ static int pl_select(const sd_results *r, const char *vars, int *cols, int cap, 
     int rc = 0;
     if (!copy)
         return -1;
-    for (char *at = copy, *tok; (tok = pr_next_name(&at));) {
+    for (char *at = copy, *tok; (tok = sd_next_name(&at));) {
         if (!*tok)
             continue;
         int m = pr_match_columns(r, tok, cols + n, cap - n);
@@ -232,7 +232,7 @@ static int pl_stats(const sd_results *r, const sd_plot_options *o, fg_figure *f,
         char *copy = strdup(o->vars);
         if (!copy)
             return SD_ENOMEM;
-        for (char *at = copy, *tok; (tok = pr_next_name(&at)) && nv < PR_MAX_PANELS;)
+        for (char *at = copy, *tok; (tok = sd_next_name(&at)) && nv < PR_MAX_PANELS;)
             if (*tok)
                 snprintf(vars[nv++], PR_NAME, "%.500s", tok);
         free(copy);

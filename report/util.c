@@ -31,39 +31,6 @@ int pr_same_name(const char *a, const char *b)
     return strcmp(ca, cb) == 0;
 }
 
-char *pr_next_name(char **at)
-{
-    char *p = *at;
-    if (!p)
-        return NULL;
-    while (isspace((unsigned char)*p))
-        p++;
-    char *name = p, *w = p;
-    if (*p == '"') {
-        name = w = ++p;
-        while (*p && !(*p == '"' && p[1] != '"')) {
-            if (*p == '"')
-                p++;
-            *w++ = *p++;
-        }
-        if (*p == '"')
-            p++;
-        while (*p && *p != ',')
-            p++;
-    } else {
-        int depth = 0; /* commas inside [e1, e2] belong to the name */
-        while (*p && (*p != ',' || depth > 0)) {
-            depth += (*p == '[') - (*p == ']');
-            *w++ = *p++;
-        }
-        while (w > name && isspace((unsigned char)w[-1]))
-            w--;
-    }
-    *at = *p == ',' ? p + 1 : NULL;
-    *w = '\0';
-    return name;
-}
-
 int pr_split_element(const char *name, char *base, size_t bsize, char *subs, size_t ssize)
 {
     const char *open = strchr(name, '[');

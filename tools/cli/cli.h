@@ -182,9 +182,6 @@ int cli_assignment(const char *arg, const char *who, const char *opt, char *name
  * *npick; NULL for no list (all columns). 0, or -1 with "WHO: --vars: ..." in d. */
 int cli_pick_columns(const sd_model *m, const char *vars, const char *who, int **pick,
                      int *npick, sd_diags *d);
-/* The next name of such a list at *at (a copy the caller may change), cut out in place; NULL at
- * the end of the list. */
-char *cli_next_name(char **at);
 /* Applies --set NAME=VALUE arguments to s ("WHO: --set needs NAME=VALUE, not ..."). 0 or -1. */
 int cli_apply_sets(sd_sim *s, const cli_strings *sets, const char *who, sd_diags *d);
 

@@ -47,7 +47,7 @@ static int sm_columns(const sd_csv *t, const char *file, const char *vars, int *
     char *copy = strdup(vars);
     if (!copy)
         return -1;
-    for (char *at = copy, *tok; (tok = cli_next_name(&at));) {
+    for (char *at = copy, *tok; (tok = sd_next_name(&at));) {
         char want[512], have[512];
         sd_canonical_name(tok, want, sizeof want);
         size_t len = strlen(want);

@@ -199,42 +199,6 @@ int cli_apply_sets(sd_sim *s, const cli_strings *sets, const char *who, sd_diags
     return 0;
 }
 
-/* The next name of a --vars list at *at, cut out in place: comma-separated, blanks around a
- * name dropped, a name in double quotes ("" for a quote) may hold commas, as in a CSV header.
- * NULL at the end of the list. */
-char *cli_next_name(char **at)
-{
-    char *p = *at;
-    if (!p)
-        return NULL;
-    while (isspace((unsigned char)*p))
-        p++;
-    char *name = p, *w = p;
-    if (*p == '"') {
-        name = w = ++p;
-        while (*p && !(*p == '"' && p[1] != '"')) {
-            if (*p == '"')
-                p++;
-            *w++ = *p++;
-        }
-        if (*p == '"')
-            p++;
-        while (*p && *p != ',')
-            p++;
-    } else {
-        int depth = 0; /* commas inside [e1, e2] belong to the name */
-        while (*p && (*p != ',' || depth > 0)) {
-            depth += (*p == '[') - (*p == ']');
-            *w++ = *p++;
-        }
-        while (w > name && isspace((unsigned char)w[-1]))
-            w--;
-    }
-    *at = *p == ',' ? p + 1 : NULL;
-    *w = '\0';
-    return name;
-}
-
 int cli_pick_columns(const sd_model *m, const char *vars, const char *who, int **pick,
                      int *npick, sd_diags *d)
 {
@@ -253,7 +217,7 @@ int cli_pick_columns(const sd_model *m, const char *vars, const char *who, int *
         free(copy);
         return -1;
     }
-    for (char *at = copy, *tok; (tok = cli_next_name(&at));) {
+    for (char *at = copy, *tok; (tok = sd_next_name(&at));) {
         if (!*tok)
             continue;
         int count;
